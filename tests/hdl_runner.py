@@ -1,0 +1,102 @@
+"""Build-once, run-many wrapper around cocotb_tools.runner for the block tests.
+
+Every (simulator, toplevel, parameter set) is built once into
+``build/cocotb/<sim>/<toplevel>-<hash>``; the hash covers the source texts, the
+parameters and the defines, so an edited source rebuilds and an unchanged one is
+reused across tests, pytest workers (a file lock serialises the build) and runs.
+
+A block test file holds both its cocotb coroutines and a pytest function that calls
+:func:`run_block` with ``test_module`` set to its own module name.
+"""
+
+from __future__ import annotations
+
+import fcntl
+import hashlib
+import json
+import os
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+from cocotb_tools.runner import get_runner
+
+ROOT = Path(__file__).resolve().parent.parent
+RTL = ROOT / "rtl"
+BUILD = ROOT / "build" / "cocotb"
+SIMULATORS = ("icarus", "verilator")
+
+
+def rtl_sources(*names: str) -> list[Path]:
+    """Paths of rtl/<name>.v for each name."""
+    return [RTL / f"{n}.v" for n in names]
+
+
+def _digest(sources: Sequence[Path], toplevel: str, parameters: Mapping[str, object],
+            defines: Mapping[str, object]) -> str:
+    h = hashlib.sha256()
+    for src in sources:
+        h.update(src.name.encode())
+        h.update(src.read_bytes())
+    for inc in sorted(RTL.glob("*.vh")):
+        h.update(inc.read_bytes())
+    h.update(json.dumps([toplevel, dict(parameters), dict(defines)], sort_keys=True,
+                        default=str).encode())
+    return h.hexdigest()[:12]
+
+
+def build_block(sim: str, toplevel: str, sources: Sequence[Path],
+                parameters: Mapping[str, object] | None = None,
+                defines: Mapping[str, object] | None = None) -> Path:
+    """Build ``toplevel`` for ``sim`` unless an identical build exists; return its folder."""
+    parameters = dict(parameters or {})
+    defines = dict(defines or {})
+    build_dir = BUILD / sim / f"{toplevel}-{_digest(sources, toplevel, parameters, defines)}"
+    build_dir.mkdir(parents=True, exist_ok=True)
+    stamp = build_dir / ".built"
+    waves = os.environ.get("WAVES", "0") == "1"
+    with open(build_dir / ".lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if not stamp.exists() or waves:
+            build_args = ["-Wno-fatal", "-O3"] if sim == "verilator" else []
+            get_runner(sim).build(
+                sources=list(sources),
+                hdl_toplevel=toplevel,
+                build_dir=build_dir,
+                parameters=parameters,
+                defines=defines,
+                includes=[RTL],
+                build_args=build_args,
+                timescale=("1ns", "1ps"),
+                waves=waves,
+            )
+            stamp.write_text("ok\n")
+    return build_dir
+
+
+def run_block(sim: str, toplevel: str, sources: Sequence[Path], test_module: str,
+              parameters: Mapping[str, object] | None = None,
+              defines: Mapping[str, object] | None = None,
+              testcase: str | Sequence[str] | None = None,
+              extra_env: Mapping[str, str] | None = None) -> None:
+    """Build (once) and run the cocotb tests of ``test_module`` against ``toplevel``.
+
+    ``extra_env`` reaches the cocotb coroutines as environment variables; use it to
+    hand them the parameter set (they read it with ``os.environ``).
+    """
+    build_dir = build_block(sim, toplevel, sources, parameters, defines)
+    env = {"NSFPGA_PARAMS": json.dumps(dict(parameters or {}))}
+    env.update(extra_env or {})
+    tag = hashlib.sha256(json.dumps([test_module, testcase, env], sort_keys=True,
+                                    default=str).encode()).hexdigest()[:8]
+    test_dir = build_dir / f"run-{tag}"
+    test_dir.mkdir(exist_ok=True)
+    get_runner(sim).test(
+        hdl_toplevel=toplevel,
+        hdl_toplevel_lang="verilog",
+        test_module=test_module,
+        testcase=testcase,
+        build_dir=build_dir,
+        test_dir=test_dir,
+        extra_env=env,
+        waves=os.environ.get("WAVES", "0") == "1",
+    )
