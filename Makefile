@@ -1,0 +1,49 @@
+# nsfpga: `make setup` once on a fresh machine, then `make test`.
+# `.venv/bin/nsfpga seek` runs a seek on the simulated instrument.
+
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+VERILATOR_ROOT = $(shell $(PY) -c 'import os, verilator; print(os.path.dirname(verilator.__file__))')
+export VERILATOR_ROOT
+export PATH := $(VERILATOR_ROOT)/bin:$(CURDIR)/$(VENV)/bin:$(PATH)
+
+APT_PACKAGES := iverilog g++ make perl
+JOBS ?= 2
+
+.PHONY: setup test test-fast lint regmap bench clean
+
+setup:
+	@missing=""; for tool in iverilog g++ make perl; do \
+	  command -v $$tool >/dev/null 2>&1 || missing="$$missing $$tool"; done; \
+	if [ -n "$$missing" ]; then \
+	  echo "installing Debian packages for:$$missing"; \
+	  SUDO=$$( [ "$$(id -u)" = 0 ] || echo sudo ); \
+	  $$SUDO apt-get update && $$SUDO apt-get install -y $(APT_PACKAGES); \
+	fi
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --upgrade pip
+	$(PY) -m pip install -r requirements.txt
+	$(PY) -m pip install -e host
+	@echo "setup done: run 'make test', then '.venv/bin/nsfpga seek'"
+
+# Every test: lint, host unit tests, cocotb block tests on Icarus and Verilator, Yosys
+# synthesis, the simulated-instrument system tests.
+test: lint
+	$(PY) -m pytest -n $(JOBS) tests
+
+test-fast: lint
+	$(PY) -m pytest -n $(JOBS) tests/host tests/rtl -k "not verilator"
+
+lint:
+	$(VENV)/bin/ruff check host tests bench
+
+regmap:
+	$(PY) -m nsfpga.regmap --write
+
+bench:
+	$(PY) bench/seek_speed.py
+	$(PY) bench/monte_carlo.py --seeds 40
+
+clean:
+	rm -rf build

@@ -1,0 +1,307 @@
+"""The ``nsfpga`` command line: ``nsfpga fit`` (fit a records CSV) and ``nsfpga seek``.
+
+Every nsfpga error is printed as one line ``nsfpga: error: <message>`` on stderr with its
+exit code (2 bad input, 1 device); usage errors exit 2, Ctrl-C exits 130.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import sys
+from collections.abc import Sequence
+from typing import Any
+
+from nsfpga import __version__
+from nsfpga.errors import InputError, NsfpgaError
+
+PROG = "nsfpga"
+DEFAULT_BAUD = 115_200
+DEFAULT_POSITIONS = 90
+MIN_POSITIONS = 4
+MAX_POSITIONS = 4096
+DEFAULT_SIM_HEADING_DEG = 194.9167
+DEFAULT_SIM_LATITUDE_DEG = 45.0
+DEFAULT_SIM_SEED = 1
+DEFAULT_SIM_NOISE_MV = 2.1
+
+_DESCRIPTION = """\
+nsfpga: host tool of the FPGA multi-position gyro north finder.
+
+A gyro on an indexing turntable stops at n positions per revolution; the FPGA integrates
+the gyro over a window at each stop and the host fits y = R + a cos(theta) + b sin(theta)
+against the encoder angle theta. The heading psi = atan2(b, a) is the encoder angle at which
+the gyro output peaks, reported in degrees [0, 360) and as deg/min/sec with its 1-sigma
+uncertainty in arcsec (the Cramer-Rao bound sqrt(2/n) * sigma_w / A).
+
+commands:
+  fit    fit the heading from a records CSV file (a saved seek, or any CSV with the columns
+         encoder [counts] and gyro_v [volts])
+  seek   run a seek on the instrument over a serial port, or on the simulated instrument,
+         save its records and report the heading
+
+Exit status: 0 success, 1 instrument/device error, 2 bad input or usage, 130 interrupted.
+Run 'nsfpga COMMAND --help' for the options of a command.
+"""
+
+_FIT_DESCRIPTION = """\
+Fit the heading from a records CSV file by least squares with a bias term,
+y = R + a cos(theta) + b sin(theta), on the actual encoder angles (any spacing, any n >= 4).
+
+The file needs a header row with at least the columns 'encoder' (counts, 0..cpr-1) and
+'gyro_v' (volts); 't_s' (seconds) is optional and other columns are ignored. Lines starting
+with '#' are comments, '# key=value' ones metadata (a seek's records file carries cpr, the
+simulated truth and its status there). The report gives the heading, its 1-sigma in arcsec,
+the amplitude, bias, residual std and residual sum in volts, and the number of positions.
+"""
+
+_SEEK_DESCRIPTION = f"""\
+Run one seek: configure the instrument for n positions, index the turntable through one
+revolution, collect every position's window record, save the records as CSV while they
+arrive, then fit the heading (least squares with a bias term) and report it next to the
+heading the FPGA computed on chip and the host's float64 evaluation of the same formula.
+
+With --port the seek runs on the instrument behind that serial port (a device such as
+/dev/ttyUSB0, a pseudo-terminal, or socket://HOST:PORT). Without --port it runs on the
+simulated instrument (the Verilated FPGA with a plant model), whose gyro is set by the
+--sim-* options and whose true heading is reported with the error.
+
+Records go to --save DIR (default {{records_dir}})
+as seek-YYYYmmdd-HHMMSS-<source>.csv.
+Positions: {MIN_POSITIONS}..{MAX_POSITIONS}.
+"""
+
+
+class _Formatter(argparse.RawDescriptionHelpFormatter):
+    """Keeps the descriptions' line breaks."""
+
+
+def _finite_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a finite number")
+    return value
+
+
+def _records_dir_text() -> str:
+    try:
+        from nsfpga.records import default_records_dir
+
+        return str(default_records_dir())
+    except Exception:  # noqa: BLE001 - only for the help text
+        return "<user data dir>/nsfpga/records"
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argparse parser of ``nsfpga`` and its subcommands."""
+    parser = argparse.ArgumentParser(
+        prog=PROG, description=_DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+
+    fit = sub.add_parser(
+        "fit",
+        help="fit the heading from a records CSV file",
+        description=_FIT_DESCRIPTION,
+        formatter_class=_Formatter,
+    )
+    fit.add_argument("file", metavar="FILE.csv", help="records CSV file to fit")
+    fit.add_argument(
+        "--json", action="store_true", help="print the result as one JSON object instead of text"
+    )
+    fit.add_argument(
+        "--cpr",
+        type=int,
+        default=None,
+        metavar="N",
+        help="encoder counts per revolution (theta = 2 pi * encoder / N); default: the "
+        "file's '# cpr=' metadata, else 460800",
+    )
+    fit.set_defaults(func=_cmd_fit)
+
+    seek = sub.add_parser(
+        "seek",
+        help="run a seek on the instrument (or the simulated one) and report the heading",
+        description=_SEEK_DESCRIPTION.format(records_dir=_records_dir_text()),
+        formatter_class=_Formatter,
+    )
+    seek.add_argument(
+        "--port",
+        default=None,
+        help="serial port of the instrument: a device (/dev/ttyUSB0), a pty, or "
+        "socket://HOST:PORT; without it the seek runs on the simulated instrument",
+    )
+    seek.add_argument(
+        "--baud",
+        type=int,
+        default=DEFAULT_BAUD,
+        metavar="B",
+        help="serial line rate, bit/s, 8N1 (default: %(default)s)",
+    )
+    seek.add_argument(
+        "--positions",
+        type=int,
+        default=DEFAULT_POSITIONS,
+        metavar="N",
+        help=f"number of positions per revolution, {MIN_POSITIONS}..{MAX_POSITIONS} "
+        "(step = 360/N deg; default: %(default)s)",
+    )
+    seek.add_argument(
+        "--json", action="store_true", help="print the result as one JSON object instead of text"
+    )
+    seek.add_argument(
+        "--save",
+        default=None,
+        metavar="DIR",
+        help="folder for the records CSV (created if needed); default: the user data folder "
+        "shown above",
+    )
+    seek.add_argument(
+        "--sim-heading",
+        type=_finite_float,
+        default=DEFAULT_SIM_HEADING_DEG,
+        metavar="DEG",
+        help="simulated instrument: true heading, degrees (default: %(default)s, the "
+        "paper's seeks, 194 deg 55')",
+    )
+    seek.add_argument(
+        "--sim-latitude",
+        type=_finite_float,
+        default=DEFAULT_SIM_LATITUDE_DEG,
+        metavar="DEG",
+        help="simulated instrument: latitude, degrees in (-90, 90); sets the north Earth "
+        "rate Omega cos(latitude) (default: %(default)s)",
+    )
+    seek.add_argument(
+        "--sim-seed",
+        type=int,
+        default=DEFAULT_SIM_SEED,
+        metavar="N",
+        help="simulated instrument: random seed of the gyro noise, >= 0 (default: %(default)s)",
+    )
+    seek.add_argument(
+        "--sim-noise-mv",
+        type=_finite_float,
+        default=DEFAULT_SIM_NOISE_MV,
+        metavar="MV",
+        help="simulated instrument: gyro noise of each position's window mean, mV, 1 sigma, "
+        ">= 0 (default: %(default)s)",
+    )
+    seek.set_defaults(func=_cmd_seek)
+    return parser
+
+
+def _meta_float(meta: dict[str, str], key: str) -> float | None:
+    try:
+        value = float(meta[key])
+    except (KeyError, ValueError):
+        return None
+    return value if math.isfinite(value) else None
+
+
+def _cmd_fit(args: argparse.Namespace) -> int:
+    from nsfpga.estimators import fit_ls
+    from nsfpga.records import read_records
+    from nsfpga.report import build_result, json_report, text_report
+
+    records = read_records(args.file, cpr=args.cpr)
+    try:
+        fit = fit_ls(records.theta_rad, records.gyro_v)
+    except InputError as exc:
+        raise InputError(f"{args.file}: {exc}") from None
+    result = build_result(
+        fit,
+        source="file",
+        records_file=str(args.file),
+        onchip_heading_deg=_meta_float(records.meta, "onchip_heading_deg"),
+        host_formula_heading_deg=_meta_float(records.meta, "host_formula_heading_deg"),
+        truth_heading_deg=_meta_float(records.meta, "truth_heading_deg"),
+        complete=records.complete,
+        status=records.status,
+    )
+    out = json_report(result) + "\n" if args.json else text_report(result)
+    sys.stdout.write(out)
+    sys.stdout.flush()
+    return 0
+
+
+def validate_seek_args(args: argparse.Namespace) -> None:
+    """Reject impossible seek options with an InputError (exit 2)."""
+    if not MIN_POSITIONS <= args.positions <= MAX_POSITIONS:
+        raise InputError(
+            f"--positions must be {MIN_POSITIONS}..{MAX_POSITIONS}, got {args.positions}"
+        )
+    if args.baud <= 0:
+        raise InputError(f"--baud must be a positive bit rate, got {args.baud}")
+    if not -90.0 < args.sim_latitude < 90.0:
+        raise InputError(
+            f"--sim-latitude must be strictly between -90 and 90 degrees, got {args.sim_latitude}"
+        )
+    if args.sim_noise_mv < 0.0:
+        raise InputError(f"--sim-noise-mv must be >= 0, got {args.sim_noise_mv}")
+    if args.sim_seed < 0:
+        raise InputError(f"--sim-seed must be >= 0, got {args.sim_seed}")
+
+
+def _cmd_seek(args: argparse.Namespace) -> int:
+    validate_seek_args(args)
+    try:
+        from nsfpga.seek import run_seek_command
+    except ModuleNotFoundError as exc:
+        if exc.name in ("nsfpga.seek",):
+            raise NsfpgaError("the seek command is not available (no nsfpga.seek)") from None
+        raise
+    return int(run_seek_command(args))
+
+
+def _one_line(exc: BaseException) -> str:
+    text = " ".join(str(exc).split())
+    return text or type(exc).__name__
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run ``nsfpga`` with argv (default sys.argv[1:]); returns the exit code."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+        return int(args.func(args) or 0)
+    except SystemExit as exc:
+        code: Any = exc.code
+        if code is None:
+            return 0
+        if isinstance(code, int):
+            return code
+        print(code, file=sys.stderr)
+        return 1
+    except NsfpgaError as exc:
+        print(f"{PROG}: error: {_one_line(exc)}", file=sys.stderr)
+        return exc.exit_code
+    except KeyboardInterrupt:
+        print(f"{PROG}: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        # The reader of stdout went away (e.g. '| head'): stop quietly.
+        try:
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
+        except OSError:
+            pass
+        return 1
+    except Exception as exc:  # noqa: BLE001 - never a traceback for the user
+        if os.environ.get("NSFPGA_DEBUG"):
+            raise
+        print(
+            f"{PROG}: error: internal error: {type(exc).__name__}: {_one_line(exc)} "
+            "(set NSFPGA_DEBUG=1 for a traceback)",
+            file=sys.stderr,
+        )
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,173 @@
+"""Device layer: registers and records of one nsfpga instrument over a transport.
+
+Every request is retried after a lost, late or corrupted reply; the record window is read
+without side effects and a record is removed only by writing its index to REC_POP, so a
+retry can neither lose nor duplicate a record.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import serial
+
+from nsfpga import protocol, regmap
+from nsfpga.errors import DeviceError, ProtocolError
+from nsfpga.transport import read_some, write_all
+
+A = regmap.ADDR
+
+
+@dataclass(frozen=True)
+class DeviceInfo:
+    clk_hz: int
+    cpr: int
+    iterations: int
+    guard_bits: int
+    sum_width: int
+    sample_width: int
+    adc_fs_v: float
+    version: int
+
+    @property
+    def lsb_v(self) -> float:
+        """Volts per ADC code."""
+        return self.adc_fs_v / 2 ** (self.sample_width - 1)
+
+
+@dataclass(frozen=True)
+class Record:
+    """One position: the window of samples taken there."""
+
+    index: int
+    flags: int
+    encoder: int
+    n: int
+    sum_y: int
+    sum_y2: int
+
+
+@dataclass(frozen=True)
+class Accumulated:
+    """The accumulator's sums and the on-chip heading."""
+
+    x: int
+    y: int
+    n: int
+    heading_raw: int
+    magnitude: int
+
+    @property
+    def heading_deg(self) -> float:
+        return self.heading_raw * 360.0 / 2**32
+
+
+def _signed(value: int, bits: int) -> int:
+    return value - (1 << bits) if value >> (bits - 1) else value
+
+
+def _join(words: list[int]) -> int:
+    out = 0
+    for i, w in enumerate(words):
+        out |= w << (32 * i)
+    return out
+
+
+class Device:
+    """Register access to one instrument with retries."""
+
+    def __init__(self, link: serial.SerialBase, reply_timeout: float = 0.5, retries: int = 4):
+        self.link = link
+        self.reply_timeout = reply_timeout
+        self.retries = retries
+        self._seq = 0
+        self._parser = protocol.ReplyParser()
+
+    # -------------------------------------------------------------- transactions
+    def _next_seq(self) -> int:
+        self._seq = (self._seq + 1) & 0xFF
+        return self._seq
+
+    def _transact(self, build: bytes, seq: int) -> bytes:
+        last_error = "no reply"
+        for _ in range(self.retries):
+            self._parser = protocol.ReplyParser()
+            self.link.reset_input_buffer()
+            write_all(self.link, build)
+            deadline = time.monotonic() + self.reply_timeout
+            while time.monotonic() < deadline:
+                data = read_some(self.link)
+                if not data:
+                    continue
+                try:
+                    replies = self._parser.feed(data)
+                except ProtocolError as exc:
+                    last_error = str(exc)
+                    break
+                for reply in replies:
+                    if reply.seq != seq:
+                        continue
+                    if reply.status != protocol.STATUS_OK:
+                        if reply.status == protocol.STATUS_BAD_CRC:
+                            last_error = "the device saw a corrupted request"
+                            deadline = 0.0
+                            break
+                        raise DeviceError(
+                            f"device refused the request: {protocol.status_name(reply.status)}")
+                    return reply.payload
+        raise DeviceError(f"device not answering on {self.link.name} ({last_error})")
+
+    def read(self, addr: int, count: int = 1) -> list[int]:
+        seq = self._next_seq()
+        payload = self._transact(protocol.encode_read(seq, addr, count), seq)
+        if len(payload) != 4 * count:
+            raise ProtocolError(f"read of {count} words returned {len(payload)} bytes")
+        return [int.from_bytes(payload[4 * i:4 * i + 4], "big") for i in range(count)]
+
+    def write(self, addr: int, value: int) -> None:
+        seq = self._next_seq()
+        self._transact(protocol.encode_write(seq, addr, value & 0xFFFFFFFF), seq)
+
+    def read_reg(self, name: str) -> int:
+        return self.read(A[name])[0]
+
+    def write_reg(self, name: str, value: int) -> None:
+        self.write(A[name], value)
+
+    # -------------------------------------------------------------- instrument
+    def identify(self) -> DeviceInfo:
+        words = self.read(A["ID"], 6)
+        if words[0] != regmap.ID_MAGIC:
+            raise DeviceError(f"not an nsfpga instrument (ID register reads 0x{words[0]:08X})")
+        caps = words[4]
+        return DeviceInfo(
+            version=words[1], clk_hz=words[2], cpr=words[3],
+            iterations=caps & 0xFF, guard_bits=(caps >> 8) & 0xFF,
+            sum_width=(caps >> 16) & 0xFF, sample_width=(caps >> 24) & 0xFF,
+            adc_fs_v=words[5] * 1e-6,
+        )
+
+    def status(self) -> int:
+        return self.read_reg("STATUS")
+
+    def pop_record(self, sum_width: int) -> Record | None:
+        """The oldest record, removed from the FIFO; None when the FIFO is empty."""
+        words = self.read(A["REC_LEVEL"], A["REC_7"] - A["REC_LEVEL"] + 1)
+        if words[0] == 0:
+            return None
+        rec = words[A["REC_0"] - A["REC_LEVEL"]:]
+        index = rec[0] >> 16
+        record = Record(
+            index=index, flags=rec[0] & 0xFFFF, encoder=rec[1], n=rec[2],
+            sum_y=_signed(_join(rec[3:5]), 64), sum_y2=_join(rec[5:8]),
+        )
+        self.write_reg("REC_POP", index)
+        return record
+
+    def accumulated(self) -> Accumulated:
+        w = self.read(A["ACC_X0"], A["MAG2"] - A["ACC_X0"] + 1)
+        return Accumulated(
+            x=_signed(_join(w[0:3]), 96), y=_signed(_join(w[3:6]), 96), n=w[6],
+            heading_raw=w[7], magnitude=_join(w[8:11]),
+        )

@@ -1,0 +1,390 @@
+"""Per-position records of a seek, as CSV: the writer a seek uses and the reader ``fit`` uses.
+
+File format (``# nsfpga records v1``)::
+
+    # nsfpga records v1
+    # source=sim
+    # cpr=460800
+    # adc_fs_v=10.0
+    # ...more # key=value metadata...
+    index,encoder,gyro_v,t_s,n,sum_y,sum_y2,flags
+    0,0,3.1234,0.51,1000,123456789,987654321,0
+    ...
+    # status=complete
+
+gyro_v = sum_y / n * lsb in volts (lsb = adc_fs_v / 2^(adc_bits-1)), written with repr() so it
+reads back to the identical float; t_s is seconds since the start of the seek.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import re
+import time
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass, field
+from datetime import UTC, datetime
+from pathlib import Path
+from types import TracebackType
+from typing import IO, Any
+
+import numpy as np
+import platformdirs
+
+from nsfpga.errors import InputError
+
+FORMAT_LINE = "# nsfpga records v1"
+COLUMNS = ("index", "encoder", "gyro_v", "t_s", "n", "sum_y", "sum_y2", "flags")
+DEFAULT_CPR = 460_800
+DEFAULT_ADC_BITS = 24
+REQUIRED_COLUMNS = ("encoder", "gyro_v")
+
+_KEY_RE = re.compile(r"^[A-Za-z_][A-Za-z0-9_.\-]*$")
+
+
+def default_records_dir() -> Path:
+    """Where seeks save their records unless told otherwise: <user data dir>/nsfpga/records."""
+    return Path(platformdirs.user_data_dir("nsfpga")) / "records"
+
+
+def _meta_value(value: Any) -> str:
+    """A metadata value as one line of text (floats by repr, so they read back exactly)."""
+    if isinstance(value, float):
+        text = repr(value)
+    elif isinstance(value, datetime):
+        text = value.isoformat()
+    else:
+        text = str(value)
+    return " ".join(text.splitlines()).strip()
+
+
+def _fmt_float(value: float) -> str:
+    return repr(float(value))
+
+
+class RecordWriter:
+    """Writes one seek's records to CSV as they arrive (flushed row by row).
+
+    Opened at the start of the seek: creates the folder and a unique file
+    ``seek-YYYYmmdd-HHMMSS-<source>.csv`` (UTC; a ``-2``, ``-3`` ... suffix when taken),
+    writes the metadata and the header. :meth:`write` appends one record, :meth:`finish`
+    the final ``# status=...`` line. Used as a context manager it finishes with
+    ``incomplete: <reason>`` when the block raises (``incomplete: interrupted`` on Ctrl-C).
+    """
+
+    def __init__(
+        self,
+        source: str,
+        *,
+        cpr: int,
+        adc_fs_v: float,
+        adc_bits: int = DEFAULT_ADC_BITS,
+        folder: str | Path | None = None,
+        meta: Mapping[str, Any] | None = None,
+        started: datetime | None = None,
+    ) -> None:
+        if cpr <= 0:
+            raise InputError(f"the encoder counts per revolution must be positive, got {cpr}")
+        if adc_bits < 2:
+            raise InputError(f"the ADC word must have at least 2 bits, got {adc_bits}")
+        self.source = str(source)
+        self.cpr = int(cpr)
+        self.adc_fs_v = float(adc_fs_v)
+        self.adc_bits = int(adc_bits)
+        self.lsb_v = self.adc_fs_v / float(1 << (self.adc_bits - 1))
+        self.started = (started or datetime.now(UTC)).astimezone(UTC)
+        self.rows_written = 0
+        self.status: str | None = None
+        self._t0 = time.monotonic()
+        base = Path(folder) if folder is not None else default_records_dir()
+        self._fh: IO[str] | None = None
+        self.path = self._open_unique(base)
+        header: dict[str, Any] = {
+            "source": self.source,
+            "cpr": self.cpr,
+            "adc_fs_v": self.adc_fs_v,
+            "adc_bits": self.adc_bits,
+            "started_utc": self.started.strftime("%Y-%m-%dT%H:%M:%S.%fZ"),
+        }
+        for key, value in (meta or {}).items():
+            if key not in header:
+                header[key] = value
+        lines = [FORMAT_LINE]
+        lines += [f"# {self._key(k)}={_meta_value(v)}" for k, v in header.items()]
+        lines.append(",".join(COLUMNS))
+        self._emit("\n".join(lines) + "\n")
+
+    @staticmethod
+    def _key(key: str) -> str:
+        if not _KEY_RE.match(str(key)):
+            raise ValueError(f"bad records metadata key {key!r}")
+        return str(key)
+
+    def _open_unique(self, base: Path) -> Path:
+        stamp = self.started.strftime("%Y%m%d-%H%M%S")
+        tag = re.sub(r"[^A-Za-z0-9_\-]+", "_", self.source) or "seek"
+        try:
+            base.mkdir(parents=True, exist_ok=True)
+            for k in range(1, 10_000):
+                suffix = "" if k == 1 else f"-{k}"
+                path = base / f"seek-{stamp}-{tag}{suffix}.csv"
+                try:
+                    self._fh = open(path, "x", encoding="utf-8", newline="")  # noqa: SIM115
+                except FileExistsError:
+                    continue
+                return path
+        except OSError as exc:
+            why = exc.strerror or str(exc)
+            raise InputError(f"cannot create a records file in {base}: {why}") from None
+        raise InputError(f"cannot create a records file in {base}: too many files named {stamp}")
+
+    def _emit(self, text: str) -> None:
+        if self._fh is None:
+            raise ValueError(f"records file {self.path} is already finished")
+        self._fh.write(text)
+        self._fh.flush()
+
+    def elapsed_s(self) -> float:
+        """Seconds since the writer was opened (the default t_s of a record)."""
+        return time.monotonic() - self._t0
+
+    def write(
+        self,
+        index: int,
+        encoder: int,
+        n: int,
+        sum_y: int,
+        sum_y2: int,
+        flags: int = 0,
+        t_s: float | None = None,
+    ) -> None:
+        """Append one position's record and flush it to disk.
+
+        index: position index; encoder: count at the window; n, sum_y, sum_y2: the window's
+        sample count, sum and sum of squares (ADC LSBs); flags: the record's flag bits;
+        t_s: seconds since the start of the seek (default: time since the writer opened).
+        """
+        n = int(n)
+        sum_y = int(sum_y)
+        gyro_v = sum_y / n * self.lsb_v if n > 0 else math.nan
+        t = self.elapsed_s() if t_s is None else float(t_s)
+        row = (
+            str(int(index)),
+            str(int(encoder)),
+            _fmt_float(gyro_v),
+            _fmt_float(t),
+            str(n),
+            str(sum_y),
+            str(int(sum_y2)),
+            str(int(flags)),
+        )
+        self._emit(",".join(row) + "\n")
+        self.rows_written += 1
+
+    def finish(self, status: str = "complete", **meta: Any) -> None:
+        """Append any final ``# key=value`` metadata, then ``# status=<status>``, and close.
+
+        status: ``complete`` or ``incomplete: <reason>``. A second call does nothing.
+        """
+        if self._fh is None:
+            return
+        lines = [f"# {self._key(k)}={_meta_value(v)}" for k, v in meta.items()]
+        lines.append(f"# status={_meta_value(status)}")
+        self._emit("\n".join(lines) + "\n")
+        self.status = _meta_value(status)
+        self.close()
+
+    def close(self) -> None:
+        """Close the file without a status line (prefer :meth:`finish`)."""
+        if self._fh is not None:
+            self._fh.close()
+            self._fh = None
+
+    def __enter__(self) -> RecordWriter:
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        if self._fh is None:
+            return
+        if exc_type is None:
+            self.finish("complete")
+        elif issubclass(exc_type, KeyboardInterrupt):
+            self.finish("incomplete: interrupted")
+        else:
+            reason = str(exc) or exc_type.__name__
+            self.finish(f"incomplete: {reason}")
+
+
+@dataclass
+class Records:
+    """Per-position records read back from a CSV file."""
+
+    path: Path
+    encoder: np.ndarray
+    gyro_v: np.ndarray
+    t_s: np.ndarray | None
+    cpr: int
+    meta: dict[str, str] = field(default_factory=dict)
+    nsfpga_format: bool = False
+
+    @property
+    def theta_rad(self) -> np.ndarray:
+        """Position angles in radians: 2 pi * encoder / cpr."""
+        return 2.0 * np.pi * self.encoder.astype(np.float64) / float(self.cpr)
+
+    @property
+    def status(self) -> str | None:
+        """The file's final status line, if any."""
+        return self.meta.get("status")
+
+    @property
+    def complete(self) -> bool:
+        """False when the seek said it was incomplete, or an nsfpga file has no status line."""
+        if self.status is not None:
+            return self.status.strip() == "complete"
+        return not self.nsfpga_format
+
+    def __len__(self) -> int:
+        return int(self.encoder.size)
+
+
+def _parse_cpr(value: Any, where: str) -> int:
+    try:
+        f = float(value)
+    except (TypeError, ValueError):
+        raise InputError(f"{where}: cpr {value!r} is not a number") from None
+    if not math.isfinite(f) or not f.is_integer():
+        raise InputError(f"{where}: cpr {value!r} is not an integer")
+    if f <= 0:
+        raise InputError(f"{where}: cpr must be a positive number of counts, got {value!r}")
+    return int(f)
+
+
+def read_records(path: str | Path, cpr: int | None = None) -> Records:
+    """Read a records CSV (a seek's, or any CSV with ``encoder`` and ``gyro_v`` columns).
+
+    Lines starting with ``#`` are comments; ``# key=value`` ones are metadata. The first
+    other non-blank line is the header; columns besides encoder, gyro_v and t_s are ignored.
+    cpr: this argument, else the file's ``cpr`` metadata, else 460800.
+    Every problem is an InputError naming the file and the line/column.
+    """
+    p = Path(path)
+    name = str(path)
+    try:
+        with open(p, encoding="utf-8-sig", newline="") as fh:
+            text = fh.read()
+    except FileNotFoundError:
+        raise InputError(f"{name}: no such file") from None
+    except IsADirectoryError:
+        raise InputError(f"{name}: is a directory, not a records file") from None
+    except UnicodeDecodeError as exc:
+        raise InputError(f"{name}: not a text (UTF-8) file: {exc.reason}") from None
+    except OSError as exc:
+        raise InputError(f"{name}: cannot read: {exc.strerror or exc}") from None
+    if not text.strip():
+        raise InputError(f"{name}: the file is empty")
+
+    meta: dict[str, str] = {}
+    nsfpga_format = False
+    header: list[str] | None = None
+    rows: list[tuple[int, list[str]]] = []
+    try:
+        for lineno, fields in _csv_lines(text):
+            if header is None:
+                header = [h.strip().lower() for h in fields]
+            else:
+                rows.append((lineno, fields))
+    except csv.Error as exc:
+        raise InputError(f"{name}: not a valid CSV file: {exc}") from None
+    for line in text.splitlines():
+        stripped = line.strip()
+        if not stripped.startswith("#"):
+            continue
+        body = stripped[1:].strip()
+        if body == FORMAT_LINE[1:].strip():
+            nsfpga_format = True
+        key, sep, value = body.partition("=")
+        if sep and _KEY_RE.match(key.strip()):
+            meta[key.strip()] = value.strip()
+
+    if header is None:
+        raise InputError(f"{name}: no header row (the file holds only comments)")
+    missing = [c for c in REQUIRED_COLUMNS if c not in header]
+    if missing:
+        names = ", ".join(repr(c) for c in missing)
+        raise InputError(
+            f"{name}: missing column(s) {names} in the header row "
+            f"(found: {', '.join(repr(h) for h in header)})"
+        )
+    if cpr is not None:
+        cpr_v = _parse_cpr(cpr, f"{name}")
+    elif "cpr" in meta:
+        cpr_v = _parse_cpr(meta["cpr"], f"{name}: metadata")
+    else:
+        cpr_v = DEFAULT_CPR
+
+    if len(rows) < 4:
+        raise InputError(
+            f"{name}: {len(rows)} data row(s); at least 4 positions are needed for a fit"
+        )
+    i_enc = header.index("encoder")
+    i_gyro = header.index("gyro_v")
+    i_t = header.index("t_s") if "t_s" in header else None
+
+    encoder = np.empty(len(rows), dtype=np.int64)
+    gyro = np.empty(len(rows), dtype=np.float64)
+    t_s = np.empty(len(rows), dtype=np.float64) if i_t is not None else None
+    for k, (lineno, fields) in enumerate(rows):
+        where = f"{name} line {lineno} (data row {k + 1})"
+        enc_f = _number(fields, i_enc, "encoder", where)
+        if not enc_f.is_integer():
+            raise InputError(f"{where}, column 'encoder': {enc_f!r} is not a whole count")
+        if not 0 <= enc_f < cpr_v:
+            raise InputError(
+                f"{where}, column 'encoder': {int(enc_f)} is outside 0..{cpr_v - 1} (cpr = {cpr_v})"
+            )
+        encoder[k] = int(enc_f)
+        gyro[k] = _number(fields, i_gyro, "gyro_v", where)
+        if t_s is not None and i_t is not None:
+            t_s[k] = _number(fields, i_t, "t_s", where)
+    if np.all(encoder == encoder[0]):
+        raise InputError(
+            f"{name}: all {len(rows)} positions have the same encoder value {int(encoder[0])}; "
+            "the heading needs positions around the circle"
+        )
+    return Records(
+        path=p,
+        encoder=encoder,
+        gyro_v=gyro,
+        t_s=t_s,
+        cpr=cpr_v,
+        meta=meta,
+        nsfpga_format=nsfpga_format,
+    )
+
+
+def _csv_lines(text: str) -> Iterator[tuple[int, list[str]]]:
+    """(line number, fields) of every non-comment, non-blank line, each parsed on its own."""
+    for i, line in enumerate(text.splitlines()):
+        if line.strip() and not line.lstrip().startswith("#"):
+            yield i + 1, next(csv.reader([line]))
+
+
+def _number(fields: list[str], index: int, column: str, where: str) -> float:
+    """The finite float in fields[index], or an InputError naming the row and column."""
+    if index >= len(fields) or not fields[index].strip():
+        raise InputError(f"{where}, column {column!r}: no value")
+    raw = fields[index].strip()
+    try:
+        value = float(raw)
+    except ValueError:
+        raise InputError(f"{where}, column {column!r}: {raw!r} is not a number") from None
+    if not math.isfinite(value):
+        raise InputError(f"{where}, column {column!r}: {raw!r} is not a finite number")
+    return value

@@ -1,0 +1,178 @@
+"""The register map: the one source of the register addresses and fields.
+
+``rtl/nsfpga_regmap.vh`` (the RTL decode's addresses) and ``docs/register-map.md`` are
+generated from this table by ``python -m nsfpga.regmap --write``; a test checks that the
+committed files equal what this module generates.
+"""
+
+from __future__ import annotations
+
+import argparse
+from dataclasses import dataclass
+from pathlib import Path
+
+ID_MAGIC = 0x4E534647  # "NSFG"
+VERSION = 0x00010000  # major.minor in the upper and lower half-words
+NREGS = 64
+RECORD_WORDS = 8
+
+
+@dataclass(frozen=True)
+class Register:
+    name: str
+    addr: int
+    access: str  # "ro", "rw" or "wo"
+    doc: str
+
+
+@dataclass(frozen=True)
+class Bit:
+    register: str
+    name: str
+    bit: int
+    doc: str
+
+
+REGISTERS: tuple[Register, ...] = (
+    Register("ID", 0x00, "ro", 'Magic 0x4E534647 ("NSFG")'),
+    Register("VERSION", 0x01, "ro", "Core version, major << 16 | minor"),
+    Register("CLK_HZ", 0x02, "ro", "Core clock frequency in Hz (build parameter)"),
+    Register("CPR", 0x03, "ro", "Encoder counts per revolution (build parameter)"),
+    Register("CAPS", 0x04, "ro",
+             "[7:0] CORDIC iterations, [15:8] guard bits G, [23:16] window-sum width SW, "
+             "[31:24] sample width DW"),
+    Register("ADC_FS_UV", 0x05, "ro", "ADC full scale in microvolts (sample 2^(DW-1) = full scale)"),
+    Register("SCRATCH", 0x06, "rw", "Free for the host (link test)"),
+    Register("CTRL", 0x08, "wo", "Write-one pulses, see the bits below"),
+    Register("STATUS", 0x09, "ro", "Sequencer and accumulator state, see the bits below"),
+    Register("POS_INDEX", 0x0A, "ro", "Index of the position being measured"),
+    Register("ENC_COUNT", 0x0B, "ro", "Live encoder count"),
+    Register("ENC_ILLEGAL", 0x0C, "ro", "Illegal encoder transitions since reset"),
+    Register("ADC_LAST", 0x0D, "ro", "Last ADC sample, sign-extended"),
+    Register("NPOS", 0x10, "rw", "Positions per seek, 1 .. 4096"),
+    Register("STEP_INT", 0x11, "rw", "Position step in encoder counts, integer part (CPR / n)"),
+    Register("STEP_FRAC", 0x12, "rw", "Position step, fractional part in 2^-32 counts"),
+    Register("SETTLE_CLKS", 0x13, "rw", "Settling time after in-position, clocks"),
+    Register("WINDOW_N", 0x14, "rw", "Samples integrated per position"),
+    Register("STEP_HALF", 0x15, "rw", "Stepper pulse high and low time, clocks"),
+    Register("STABLE_CLKS", 0x16, "rw", "Clocks without encoder change that mean in position"),
+    Register("INDEX_TIMEOUT", 0x17, "rw", "Clocks allowed to reach a position, 0 = none"),
+    Register("REC_LEVEL", 0x20, "ro", "Records waiting in the FIFO"),
+    Register("REC_POP", 0x21, "wo", "Write the head record's index to remove it"),
+    Register("REC_0", 0x28, "ro", "Head record: [31:16] index, [15:0] flags"),
+    Register("REC_1", 0x29, "ro", "Head record: encoder count at the window start"),
+    Register("REC_2", 0x2A, "ro", "Head record: samples N"),
+    Register("REC_3", 0x2B, "ro", "Head record: sum y [31:0]"),
+    Register("REC_4", 0x2C, "ro", "Head record: sum y [63:32] (sign-extended)"),
+    Register("REC_5", 0x2D, "ro", "Head record: sum y^2 [31:0]"),
+    Register("REC_6", 0x2E, "ro", "Head record: sum y^2 [63:32]"),
+    Register("REC_7", 0x2F, "ro", "Head record: sum y^2 [95:64]"),
+    Register("ACC_X0", 0x30, "ro", "Sum X [31:0] (K 2^G sum S cos theta)"),
+    Register("ACC_X1", 0x31, "ro", "Sum X [63:32]"),
+    Register("ACC_X2", 0x32, "ro", "Sum X [95:64] (sign-extended)"),
+    Register("ACC_Y0", 0x33, "ro", "Sum Y [31:0] (K 2^G sum S sin theta)"),
+    Register("ACC_Y1", 0x34, "ro", "Sum Y [63:32]"),
+    Register("ACC_Y2", 0x35, "ro", "Sum Y [95:64] (sign-extended)"),
+    Register("ACC_N", 0x36, "ro", "Records accumulated"),
+    Register("HEADING", 0x37, "ro", "On-chip heading atan2(Y, X), 2^32 = 360 deg"),
+    Register("MAG0", 0x38, "ro", "K |(X, Y)| [31:0]"),
+    Register("MAG1", 0x39, "ro", "K |(X, Y)| [63:32]"),
+    Register("MAG2", 0x3A, "ro", "K |(X, Y)| [95:64]"),
+)
+
+BITS: tuple[Bit, ...] = (
+    Bit("CTRL", "START", 0, "Start a seek from the current position (clears the accumulator)"),
+    Bit("CTRL", "ABORT", 1, "Stop the seek"),
+    Bit("CTRL", "FIFO_CLEAR", 2, "Empty the record FIFO"),
+    Bit("STATUS", "BUSY", 0, "A seek is running"),
+    Bit("STATUS", "DONE", 1, "The last seek ended (for any reason)"),
+    Bit("STATUS", "TIMEOUT", 2, "The last seek stopped: a position was not reached in time"),
+    Bit("STATUS", "ABORTED", 3, "The last seek was aborted"),
+    Bit("STATUS", "HEADING_VALID", 4, "HEADING and MAG hold the last seek's result"),
+    Bit("STATUS", "ACC_BUSY", 5, "The accumulator is working"),
+    Bit("REC_0", "FLAG_MOVED", 0, "Record flag: the encoder changed during the window"),
+    Bit("REC_0", "FLAG_ILLEGAL", 1, "Record flag: an illegal encoder transition at this position"),
+)
+
+ADDR: dict[str, int] = {r.name: r.addr for r in REGISTERS}
+BY_ADDR: dict[int, Register] = {r.addr: r for r in REGISTERS}
+
+
+def bit(register: str, name: str) -> int:
+    """The bit mask of a named field."""
+    for b in BITS:
+        if b.register == register and b.name == name:
+            return 1 << b.bit
+    raise KeyError(f"{register}.{name}")
+
+
+def verilog_header() -> str:
+    """The text of rtl/nsfpga_regmap.vh."""
+    lines = [
+        "// Register map of the nsfpga core: addresses and bit positions.",
+        "// Generated by `python -m nsfpga.regmap --write` from host/nsfpga/regmap.py; do not edit.",
+        f"localparam [31:0] REGMAP_ID_MAGIC = 32'h{ID_MAGIC:08X};",
+        f"localparam [31:0] REGMAP_VERSION = 32'h{VERSION:08X};",
+        f"localparam integer REGMAP_NREGS = {NREGS};",
+    ]
+    for r in REGISTERS:
+        lines.append(f"localparam [7:0] REG_{r.name} = 8'h{r.addr:02X};")
+    for b in BITS:
+        lines.append(f"localparam integer BIT_{b.register}_{b.name} = {b.bit};")
+    writable = [r for r in REGISTERS if r.access in ("rw", "wo")]
+    lines.append("// 1 where the address is writable")
+    mask = 0
+    for r in writable:
+        mask |= 1 << r.addr
+    lines.append(f"localparam [{NREGS - 1}:0] REGMAP_WRITABLE = {NREGS}'h{mask:0{NREGS // 4}X};")
+    return "\n".join(lines) + "\n"
+
+
+def markdown() -> str:
+    """The text of docs/register-map.md."""
+    out = [
+        "# Register map",
+        "",
+        "Generated from `host/nsfpga/regmap.py` (`python -m nsfpga.regmap --write`); the RTL",
+        "decode includes `rtl/nsfpga_regmap.vh`, generated from the same table. 32-bit words at",
+        f"8-bit word addresses 0x00..0x{NREGS - 1:02X}; unlisted addresses read as 0 and refuse",
+        "writes. The serial frames that carry them are in `protocol.md`.",
+        "",
+        "| addr | name | access | meaning |",
+        "|---|---|---|---|",
+    ]
+    for r in REGISTERS:
+        out.append(f"| 0x{r.addr:02X} | {r.name} | {r.access} | {r.doc} |")
+    out += ["", "## Bits", "", "| register | bit | name | meaning |", "|---|---|---|---|"]
+    for b in BITS:
+        out.append(f"| {b.register} | {b.bit} | {b.name} | {b.doc} |")
+    out += [
+        "",
+        "## Records",
+        "",
+        "REC_0 .. REC_7 show the oldest record in the FIFO without removing it; writing its",
+        "index to REC_POP removes it (only if the index matches, so a retried write is harmless).",
+        "Reading REC_LEVEL first tells whether a record is there.",
+        "",
+    ]
+    return "\n".join(out)
+
+
+def _root() -> Path:
+    return Path(__file__).resolve().parents[2]
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description="Generate the register-map files from this table.")
+    ap.add_argument("--write", action="store_true",
+                    help="write rtl/nsfpga_regmap.vh and docs/register-map.md")
+    args = ap.parse_args()
+    if args.write:
+        (_root() / "rtl" / "nsfpga_regmap.vh").write_text(verilog_header())
+        (_root() / "docs" / "register-map.md").write_text(markdown())
+    else:
+        print(verilog_header(), end="")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,258 @@
+"""Seek layer: configure the instrument, run one multi-position seek, collect and fit it.
+
+The same code runs against a real serial port and against the simulated instrument (a
+Verilated build of our RTL behind a pseudo-terminal). Records are written to CSV as they
+arrive, so a seek that is cut off keeps everything received up to that point.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from nsfpga import regmap
+from nsfpga.device import Device, DeviceInfo, Record
+from nsfpga.errors import DeviceError, InputError
+from nsfpga.estimators import fit_ls, fourier_heading, wrap_deg_diff
+from nsfpga.records import RecordWriter
+from nsfpga.report import json_report, text_report
+from nsfpga.transport import open_port
+
+STATUS_DONE = regmap.bit("STATUS", "DONE")
+STATUS_TIMEOUT = regmap.bit("STATUS", "TIMEOUT")
+STATUS_ABORTED = regmap.bit("STATUS", "ABORTED")
+STATUS_HEADING_VALID = regmap.bit("STATUS", "HEADING_VALID")
+CTRL_START = regmap.bit("CTRL", "START")
+CTRL_ABORT = regmap.bit("CTRL", "ABORT")
+CTRL_FIFO_CLEAR = regmap.bit("CTRL", "FIFO_CLEAR")
+
+
+@dataclass(frozen=True)
+class Timing:
+    """Seek timing in the instrument's own units (clocks and samples)."""
+
+    settle_clks: int
+    window_samples: int
+    step_half_clks: int
+    stable_clks: int
+    index_timeout_clks: int
+    position_wall_s: float  # how long the host waits for one record before giving up
+
+
+@dataclass
+class SeekResult:
+    records: list[Record] = field(default_factory=list)
+    complete: bool = False
+    reason: str = ""
+    onchip_heading_deg: float | None = None
+
+
+def step_registers(cpr: int, positions: int) -> tuple[int, int]:
+    """CPR / n as an integer part and a 32-bit fraction (rounded to nearest)."""
+    whole, rest = divmod(cpr, positions)
+    frac = (rest * 2**32 * 2 + positions) // (2 * positions)
+    if frac == 2**32:
+        whole, frac = whole + 1, 0
+    return whole, frac
+
+
+def configure(dev: Device, info: DeviceInfo, positions: int, timing: Timing) -> None:
+    step_int, step_frac = step_registers(info.cpr, positions)
+    for name, value in (
+        ("NPOS", positions),
+        ("STEP_INT", step_int),
+        ("STEP_FRAC", step_frac),
+        ("SETTLE_CLKS", timing.settle_clks),
+        ("WINDOW_N", timing.window_samples),
+        ("STEP_HALF", timing.step_half_clks),
+        ("STABLE_CLKS", timing.stable_clks),
+        ("INDEX_TIMEOUT", timing.index_timeout_clks),
+    ):
+        dev.write_reg(name, value)
+        if dev.read_reg(name) != value:
+            raise DeviceError(f"register {name} did not take the value {value}")
+
+
+def run_seek(dev: Device, info: DeviceInfo, positions: int, timing: Timing,
+             writer: RecordWriter, progress: Callable[[str], None]) -> SeekResult:
+    """Start a seek and collect its records until it ends or stops answering."""
+    result = SeekResult()
+    dev.write_reg("CTRL", CTRL_FIFO_CLEAR)
+    dev.write_reg("CTRL", CTRL_START)
+    last = time.monotonic()
+    try:
+        while len(result.records) < positions:
+            rec = dev.pop_record(info.sum_width)
+            if rec is None:
+                status = dev.status()
+                if status & (STATUS_TIMEOUT | STATUS_ABORTED):
+                    why = "a position was not reached in time (index timeout)" \
+                        if status & STATUS_TIMEOUT else "the seek was aborted"
+                    result.reason = why
+                    return result
+                if time.monotonic() - last > timing.position_wall_s:
+                    result.reason = (f"no record for {timing.position_wall_s:.0f} s: "
+                                     "the device stopped measuring")
+                    return result
+                time.sleep(0.002)
+                continue
+            last = time.monotonic()
+            if rec.index != len(result.records):
+                result.reason = f"record {rec.index} arrived where {len(result.records)} was due"
+                return result
+            result.records.append(rec)
+            writer.write(rec.index, rec.encoder, rec.n, rec.sum_y, rec.sum_y2, rec.flags)
+            volts = rec.sum_y / rec.n * info.lsb_v if rec.n else math.nan
+            progress(f"position {rec.index + 1:4d}/{positions}  encoder {rec.encoder:7d}  "
+                     f"gyro {volts:+.6f} V" + (f"  flags 0x{rec.flags:x}" if rec.flags else ""))
+        deadline = time.monotonic() + 2.0
+        while not dev.status() & STATUS_HEADING_VALID:
+            if time.monotonic() > deadline:
+                result.reason = "the on-chip heading did not become valid"
+                return result
+            time.sleep(0.002)
+        result.onchip_heading_deg = dev.accumulated().heading_deg
+        result.complete = True
+        return result
+    except DeviceError as exc:
+        result.reason = str(exc)
+        return result
+    except KeyboardInterrupt:
+        try:
+            dev.write_reg("CTRL", CTRL_ABORT)
+        except DeviceError:
+            pass
+        raise
+
+
+def evaluate(result: SeekResult, info: DeviceInfo) -> dict[str, Any]:
+    """The host's fit and the cross-check of the on-chip heading."""
+    recs = result.records
+    encoder = np.array([r.encoder for r in recs], dtype=np.int64)
+    theta = 2.0 * np.pi * encoder / info.cpr
+    gyro_v = np.array([r.sum_y / r.n * info.lsb_v for r in recs], dtype=float)
+    fit = fit_ls(theta, gyro_v)
+    out: dict[str, Any] = fit.as_dict()
+    out["onchip_heading_deg"] = result.onchip_heading_deg
+    host_formula, _, _ = fourier_heading(theta, np.array([r.sum_y for r in recs], dtype=float))
+    out["host_formula_heading_deg"] = host_formula
+    if result.onchip_heading_deg is not None:
+        out["onchip_minus_host_arcsec"] = wrap_deg_diff(result.onchip_heading_deg,
+                                                        host_formula) * 3600.0
+    out["flagged_positions"] = sum(1 for r in recs if r.flags)
+    return out
+
+
+def _sim_timing(profile: Any, info: DeviceInfo, positions: int) -> Timing:
+    counts = math.ceil(info.cpr / positions)
+    steps = math.ceil(counts / profile.counts_per_step) + 1
+    move = steps * 2 * profile.step_half_clks
+    return Timing(
+        settle_clks=profile.settle_clks,
+        window_samples=profile.window_samples,
+        step_half_clks=profile.step_half_clks,
+        stable_clks=profile.stable_clks,
+        index_timeout_clks=4 * move + 10 * profile.stable_clks + 10_000,
+        position_wall_s=30.0,
+    )
+
+
+def _serial_timing(args: argparse.Namespace, info: DeviceInfo) -> Timing:
+    clk = info.clk_hz
+    return Timing(
+        settle_clks=round(args.settle_s * clk),
+        window_samples=args.window_samples,
+        step_half_clks=max(1, round(args.step_half_us * 1e-6 * clk)),
+        stable_clks=max(1, min(0xFFFF, round(1e-3 * clk))),
+        index_timeout_clks=min(2**32 - 1, round(args.index_timeout_s * clk)),
+        position_wall_s=args.settle_s + args.index_timeout_s + 10.0,
+    )
+
+
+def run_seek_command(args: argparse.Namespace) -> int:
+    """`nsfpga seek`: the whole job, from opening the port to the report."""
+    quiet = getattr(args, "quiet", False)
+
+    def progress(msg: str) -> None:
+        if not quiet:
+            print(msg, file=sys.stderr, flush=True)
+
+    sim = None
+    truth: dict[str, Any] = {}
+    try:
+        if args.port:
+            source = "serial"
+            link = open_port(args.port, args.baud)
+        else:
+            from nsfpga.simulator import SimProfile, SimulatedInstrument
+
+            source = "sim"
+            profile = SimProfile()
+            sim = SimulatedInstrument(
+                profile, heading_deg=args.sim_heading, latitude_deg=args.sim_latitude,
+                seed=args.sim_seed, noise_mv=args.sim_noise_mv, progress=progress,
+            )
+            sim.start()
+            truth = dict(sim.truth)
+            link = open_port(sim.port, args.baud)
+        with link:
+            dev = Device(link)
+            info = dev.identify()
+            if args.positions > 2 ** 12:
+                raise InputError(f"--positions {args.positions}: at most 4096")
+            if sim is None and getattr(args, "timing", "instrument") == "sim":
+                from nsfpga.simulator import SimProfile
+
+                profile = SimProfile()
+            use_sim = sim is not None or getattr(args, "timing", "instrument") == "sim"
+            timing = (_sim_timing(profile, info, args.positions) if use_sim
+                      else _serial_timing(args, info))
+            configure(dev, info, args.positions, timing)
+            meta: dict[str, Any] = {"positions": args.positions, "window_samples":
+                                    timing.window_samples}
+            if truth:
+                meta["truth_heading_deg"] = truth.get("heading_deg")
+            writer = RecordWriter(source, cpr=info.cpr, adc_fs_v=info.adc_fs_v,
+                                  adc_bits=info.sample_width, folder=args.save, meta=meta)
+            progress(f"seek: {args.positions} positions, records -> {writer.path}")
+            try:
+                result = run_seek(dev, info, args.positions, timing, writer, progress)
+            except KeyboardInterrupt:
+                writer.finish("incomplete: interrupted")
+                print(f"nsfpga: interrupted; {writer.rows_written} records kept in "
+                      f"{writer.path}", file=sys.stderr)
+                return 130
+            if result.complete:
+                writer.finish("complete")
+            else:
+                writer.finish(f"incomplete: {result.reason}")
+    finally:
+        if sim is not None:
+            sim.close()
+
+    records_file = str(writer.path)
+    if not result.complete:
+        print(f"nsfpga: error: seek cut off after {len(result.records)} of {args.positions} "
+              f"positions ({result.reason}); records kept in {records_file}", file=sys.stderr)
+        if len(result.records) < 4:
+            return 1
+    report = evaluate(result, info)
+    report.update({
+        "source": source,
+        "records_file": records_file,
+        "complete": result.complete,
+        "positions": len(result.records),
+    })
+    if truth:
+        report["truth_heading_deg"] = truth.get("heading_deg")
+        report["error_arcsec"] = wrap_deg_diff(report["heading_deg"],
+                                               truth["heading_deg"]) * 3600.0
+    print(json_report(report) if args.json else text_report(report))
+    return 0 if result.complete else 1

@@ -1,0 +1,211 @@
+`default_nettype none
+// nsfpga_regs: the register file of the core.
+//
+// Decodes the addresses of rtl/nsfpga_regmap.vh (generated from host/nsfpga/regmap.py) on the
+// register bus driven by reg_bridge: a write takes effect at the clock of reg_wr; a read
+// returns reg_rdata the clock after reg_rd. reg_writable tells the bridge, combinationally
+// from reg_addr, whether a write to that address is allowed.
+//
+// Holds the seek configuration, turns CTRL writes into one-clock pulses, shows the head
+// record of the record FIFO as eight words (packed as in nsfpga_top: {sumsq, sum, n, count,
+// flags, index} from the MSB down, index in the lowest 16 bits) and pops it when REC_POP is
+// written with that record's index. Wide values (sums, accumulators) are read as 32-bit
+// words, least significant first, sign- or zero-extended to 96 bits.
+module nsfpga_regs #(
+    parameter CLK_HZ    = 50_000_000,
+    parameter CPR       = 460800,
+    parameter CW        = $clog2(CPR),
+    parameter DW        = 24,
+    parameter NW        = 20,
+    parameter SW        = DW + NW,
+    parameter QW        = 2 * DW - 1 + NW,
+    parameter G         = 16,
+    parameter ITER      = 30,
+    parameter PW        = 12,
+    parameter XW        = SW + G + 2 + PW,
+    parameter MW        = XW + 2,
+    parameter ADC_FS_UV = 10_000_000,
+    parameter RECW      = 32 + CW + NW + SW + QW,
+    parameter LW        = 5
+) (
+    input  wire            clk,
+    input  wire            rst,
+    // register bus (from reg_bridge)
+    input  wire [7:0]      reg_addr,
+    input  wire            reg_wr,
+    input  wire [31:0]     reg_wdata,
+    input  wire            reg_rd,
+    output reg  [31:0]     reg_rdata,
+    output wire            reg_writable,
+    // configuration
+    output reg  [PW:0]     cfg_npos,
+    output reg  [CW-1:0]   cfg_step_int,
+    output reg  [31:0]     cfg_step_frac,
+    output reg  [31:0]     cfg_settle,
+    output reg  [NW-1:0]   cfg_window,
+    output reg  [15:0]     cfg_step_half,
+    output reg  [15:0]     cfg_stable,
+    output reg  [31:0]     cfg_timeout,
+    output reg             ctl_start,
+    output reg             ctl_abort,
+    output reg             ctl_fifo_clear,
+    // status
+    input  wire            seq_busy,
+    input  wire            seq_done,
+    input  wire            seq_timeout,
+    input  wire            seq_aborted,
+    input  wire [15:0]     pos_index,
+    input  wire [CW-1:0]   enc_count,
+    input  wire [15:0]     enc_illegal_count,
+    input  wire [DW-1:0]   adc_last,
+    // record FIFO head
+    input  wire            rec_valid,
+    input  wire [RECW-1:0] rec_data,
+    input  wire [LW-1:0]   rec_level,
+    output reg             rec_pop,
+    // accumulator and on-chip heading
+    input  wire            acc_busy,
+    input  wire            acc_heading_valid,
+    input  wire [XW-1:0]   acc_x,
+    input  wire [XW-1:0]   acc_y,
+    input  wire [PW:0]     acc_n,
+    input  wire [31:0]     acc_heading,
+    input  wire [MW-1:0]   acc_magnitude
+);
+    // The shared map defines every address and bit; not all of them are decoded here.
+    /* verilator lint_off UNUSEDPARAM */
+`include "nsfpga_regmap.vh"
+    /* verilator lint_on UNUSEDPARAM */
+
+    localparam [31:0] NPOS_RESET = 90;
+    localparam [31:0] STEP_INT_RESET = CPR / 90;
+    localparam [63:0] STEP_FRAC_RESET = ((CPR % 90) * 64'h1_0000_0000) / 90;
+    localparam [31:0] SETTLE_RESET = CLK_HZ / 2 * 5;  // 2.5 s
+    localparam [31:0] STABLE_RESET = CLK_HZ / 1000;   // 1 ms
+    localparam [31:0] CAPS = (DW << 24) | (SW << 16) | (G << 8) | ITER;
+
+    // record fields, from the LSB up
+    localparam OFF_FLAGS = 16;
+    localparam OFF_COUNT = 32;
+    localparam OFF_N     = OFF_COUNT + CW;
+    localparam OFF_SUM   = OFF_N + NW;
+    localparam OFF_SUMSQ = OFF_SUM + SW;
+
+    wire [15:0]   rec_index = rec_data[15:0];
+    wire [15:0]   rec_flags = rec_data[OFF_FLAGS +: 16];
+    wire [CW-1:0] rec_count = rec_data[OFF_COUNT +: CW];
+    wire [NW-1:0] rec_n     = rec_data[OFF_N +: NW];
+    wire [63:0]   rec_sum   = {{(64 - SW){rec_data[OFF_SUM + SW - 1]}}, rec_data[OFF_SUM +: SW]};
+    wire [95:0]   rec_sumsq = {{(96 - QW){1'b0}}, rec_data[OFF_SUMSQ +: QW]};
+    wire [95:0]   x96       = {{(96 - XW){acc_x[XW-1]}}, acc_x};
+    wire [95:0]   y96       = {{(96 - XW){acc_y[XW-1]}}, acc_y};
+    wire [95:0]   m96       = {{(96 - MW){1'b0}}, acc_magnitude};
+
+    localparam AW = $clog2(REGMAP_NREGS);
+    wire addr_in_map = (reg_addr >> AW) == 8'd0;
+    assign reg_writable = addr_in_map && REGMAP_WRITABLE[reg_addr[AW-1:0]];
+
+    always @(posedge clk) begin
+        ctl_start      <= 1'b0;
+        ctl_abort      <= 1'b0;
+        ctl_fifo_clear <= 1'b0;
+        rec_pop        <= 1'b0;
+        if (rst) begin
+            cfg_npos      <= NPOS_RESET[PW:0];
+            cfg_step_int  <= STEP_INT_RESET[CW-1:0];
+            cfg_step_frac <= STEP_FRAC_RESET[31:0];
+            cfg_settle    <= SETTLE_RESET;
+            cfg_window    <= 500;
+            cfg_step_half <= 16'd100;
+            cfg_stable    <= STABLE_RESET[15:0];
+            cfg_timeout   <= CLK_HZ;
+        end else if (reg_wr) begin
+            case (reg_addr)
+                REG_CTRL: begin
+                    ctl_start      <= reg_wdata[BIT_CTRL_START];
+                    ctl_abort      <= reg_wdata[BIT_CTRL_ABORT];
+                    ctl_fifo_clear <= reg_wdata[BIT_CTRL_FIFO_CLEAR];
+                end
+                REG_NPOS:          cfg_npos      <= reg_wdata[PW:0];
+                REG_STEP_INT:      cfg_step_int  <= reg_wdata[CW-1:0];
+                REG_STEP_FRAC:     cfg_step_frac <= reg_wdata;
+                REG_SETTLE_CLKS:   cfg_settle    <= reg_wdata;
+                REG_WINDOW_N:      cfg_window    <= reg_wdata[NW-1:0];
+                REG_STEP_HALF:     cfg_step_half <= reg_wdata[15:0];
+                REG_STABLE_CLKS:   cfg_stable    <= reg_wdata[15:0];
+                REG_INDEX_TIMEOUT: cfg_timeout   <= reg_wdata;
+                REG_REC_POP:       rec_pop       <= rec_valid && (reg_wdata[15:0] == rec_index);
+                default: ;
+            endcase
+        end
+    end
+
+    reg [31:0] scratch;
+    always @(posedge clk) begin
+        if (rst) scratch <= 32'd0;
+        else if (reg_wr && reg_addr == REG_SCRATCH) scratch <= reg_wdata;
+    end
+
+    reg [31:0] status;
+    always @* begin
+        status                           = 32'd0;
+        status[BIT_STATUS_BUSY]          = seq_busy;
+        status[BIT_STATUS_DONE]          = seq_done;
+        status[BIT_STATUS_TIMEOUT]       = seq_timeout;
+        status[BIT_STATUS_ABORTED]       = seq_aborted;
+        status[BIT_STATUS_HEADING_VALID] = acc_heading_valid;
+        status[BIT_STATUS_ACC_BUSY]      = acc_busy;
+    end
+
+    always @(posedge clk) begin
+        if (rst) begin
+            reg_rdata <= 32'd0;
+        end else if (reg_rd) begin
+            case (reg_addr)
+                REG_ID:            reg_rdata <= REGMAP_ID_MAGIC;
+                REG_VERSION:       reg_rdata <= REGMAP_VERSION;
+                REG_CLK_HZ:        reg_rdata <= CLK_HZ;
+                REG_CPR:           reg_rdata <= CPR;
+                REG_CAPS:          reg_rdata <= CAPS;
+                REG_ADC_FS_UV:     reg_rdata <= ADC_FS_UV;
+                REG_SCRATCH:       reg_rdata <= scratch;
+                REG_STATUS:        reg_rdata <= status;
+                REG_POS_INDEX:     reg_rdata <= {16'd0, pos_index};
+                REG_ENC_COUNT:     reg_rdata <= {{(32 - CW){1'b0}}, enc_count};
+                REG_ENC_ILLEGAL:   reg_rdata <= {16'd0, enc_illegal_count};
+                REG_ADC_LAST:      reg_rdata <= {{(32 - DW){adc_last[DW-1]}}, adc_last};
+                REG_NPOS:          reg_rdata <= {{(31 - PW){1'b0}}, cfg_npos};
+                REG_STEP_INT:      reg_rdata <= {{(32 - CW){1'b0}}, cfg_step_int};
+                REG_STEP_FRAC:     reg_rdata <= cfg_step_frac;
+                REG_SETTLE_CLKS:   reg_rdata <= cfg_settle;
+                REG_WINDOW_N:      reg_rdata <= {{(32 - NW){1'b0}}, cfg_window};
+                REG_STEP_HALF:     reg_rdata <= {16'd0, cfg_step_half};
+                REG_STABLE_CLKS:   reg_rdata <= {16'd0, cfg_stable};
+                REG_INDEX_TIMEOUT: reg_rdata <= cfg_timeout;
+                REG_REC_LEVEL:     reg_rdata <= {{(32 - LW){1'b0}}, rec_level};
+                REG_REC_0:         reg_rdata <= rec_valid ? {rec_index, rec_flags} : 32'd0;
+                REG_REC_1:         reg_rdata <= {{(32 - CW){1'b0}}, rec_count};
+                REG_REC_2:         reg_rdata <= {{(32 - NW){1'b0}}, rec_n};
+                REG_REC_3:         reg_rdata <= rec_sum[31:0];
+                REG_REC_4:         reg_rdata <= rec_sum[63:32];
+                REG_REC_5:         reg_rdata <= rec_sumsq[31:0];
+                REG_REC_6:         reg_rdata <= rec_sumsq[63:32];
+                REG_REC_7:         reg_rdata <= rec_sumsq[95:64];
+                REG_ACC_X0:        reg_rdata <= x96[31:0];
+                REG_ACC_X1:        reg_rdata <= x96[63:32];
+                REG_ACC_X2:        reg_rdata <= x96[95:64];
+                REG_ACC_Y0:        reg_rdata <= y96[31:0];
+                REG_ACC_Y1:        reg_rdata <= y96[63:32];
+                REG_ACC_Y2:        reg_rdata <= y96[95:64];
+                REG_ACC_N:         reg_rdata <= {{(31 - PW){1'b0}}, acc_n};
+                REG_HEADING:       reg_rdata <= acc_heading;
+                REG_MAG0:          reg_rdata <= m96[31:0];
+                REG_MAG1:          reg_rdata <= m96[63:32];
+                REG_MAG2:          reg_rdata <= m96[95:64];
+                default:           reg_rdata <= 32'd0;
+            endcase
+        end
+    end
+
+endmodule
+`default_nettype wire

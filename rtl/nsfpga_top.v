@@ -1,0 +1,256 @@
+`default_nettype none
+// nsfpga_top: the north-finder core, pins only.
+//
+// Encoder A/B/Z -> quad_decoder; ADC pins -> adc_parallel_rx -> window_integrator, which
+// the sequencer starts once per position after indexing the turntable (step/dir) and
+// settling. Each window's record {sumsq, sum, n, count, flags, index} goes both to the
+// record FIFO (read by the host) and, through count_to_angle, to the seek accumulator
+// (CORDIC rotation of the window sum by the encoder angle, then the vectoring that gives
+// the on-chip heading). The host reaches the register file through uart_rx -> frame_rx ->
+// reg_bridge -> uart_tx. One clock domain; every pin input is synchronised in its block.
+// Formats: docs/fixed-point.md. Registers: docs/register-map.md.
+module nsfpga_top #(
+    parameter CLK_HZ       = 50_000_000,
+    parameter CLKS_PER_BIT = 434,
+    parameter CPR          = 460800,
+    parameter DW           = 24,
+    parameter NW           = 20,
+    parameter G            = 16,
+    parameter ITER         = 30,
+    parameter PW           = 12,
+    parameter ADC_FS_UV    = 10_000_000,
+    parameter FIFO_DEPTH   = 16,
+    parameter FRAME_TIMEOUT_CLKS = CLKS_PER_BIT * 100
+) (
+    input  wire          clk,
+    input  wire          rst,
+    input  wire          enc_a,
+    input  wire          enc_b,
+    input  wire          enc_z,
+    input  wire          adc_drdy,
+    input  wire [DW-1:0] adc_data,
+    output wire          step,
+    output wire          dir,
+    input  wire          uart_rx,
+    output wire          uart_tx,
+    output wire          led_busy,
+    output wire          led_done,
+    output wire          led_error
+);
+    localparam CW   = $clog2(CPR);
+    localparam SW   = DW + NW;
+    localparam QW   = 2 * DW - 1 + NW;
+    localparam XW   = SW + G + 2 + PW;
+    localparam MW   = XW + 2;
+    localparam TW   = 32 + CW;
+    localparam RECW = TW + NW + SW + QW;
+    localparam LW   = $clog2(FIFO_DEPTH) + 1;
+
+    // ---------------------------------------------------------------- encoder
+    wire [CW-1:0] enc_count;
+    wire          enc_moved;
+    wire          enc_illegal;
+    wire [15:0]   enc_illegal_count;
+
+    quad_decoder #(.CPR(CPR), .CW(CW), .ICW(16)) u_quad (
+        .clk(clk), .rst(rst),
+        .a(enc_a), .b(enc_b), .z(enc_z),
+        .load(1'b0), .load_value({CW{1'b0}}),
+        .count(enc_count), .moved(enc_moved), .fwd(), .bwd(),
+        .illegal(enc_illegal), .illegal_count(enc_illegal_count), .index()
+    );
+
+    // ---------------------------------------------------------------- gyro ADC
+    wire          smp_valid;
+    wire [DW-1:0] smp_data;
+    reg  [DW-1:0] adc_last;
+
+    adc_parallel_rx #(.DW(DW)) u_adc (
+        .clk(clk), .rst(rst), .drdy(adc_drdy), .data(adc_data),
+        .m_axis_tvalid(smp_valid), .m_axis_tdata(smp_data)
+    );
+
+    always @(posedge clk) begin
+        if (rst) adc_last <= {DW{1'b0}};
+        else if (smp_valid) adc_last <= smp_data;
+    end
+
+    // ---------------------------------------------------------------- register file
+    wire [7:0]  reg_addr;
+    wire        reg_wr, reg_rd, reg_writable;
+    wire [31:0] reg_wdata, reg_rdata;
+
+    wire [PW:0]   cfg_npos;
+    wire [CW-1:0] cfg_step_int;
+    wire [31:0]   cfg_step_frac, cfg_settle, cfg_timeout;
+    wire [NW-1:0] cfg_window;
+    wire [15:0]   cfg_step_half, cfg_stable;
+    wire          ctl_start, ctl_abort, ctl_fifo_clear;
+
+    // ---------------------------------------------------------------- sequencer
+    wire          seq_busy, seq_done, seq_timeout, seq_aborted;
+    wire          integ_start, integ_busy;
+    wire [NW-1:0] integ_n;
+    wire [15:0]   pos_index, pos_flags;
+    wire [CW-1:0] pos_count;
+    wire          acc_clear, acc_finish;
+
+    sequencer #(.CPR(CPR), .CW(CW), .NW(NW), .PW(PW)) u_seq (
+        .clk(clk), .rst(rst),
+        .start(ctl_start), .abort(ctl_abort),
+        .cfg_npos(cfg_npos), .cfg_step_int(cfg_step_int), .cfg_step_frac(cfg_step_frac),
+        .cfg_settle(cfg_settle), .cfg_window(cfg_window), .cfg_step_half(cfg_step_half),
+        .cfg_stable(cfg_stable), .cfg_timeout(cfg_timeout),
+        .enc_count(enc_count), .enc_moved(enc_moved), .enc_illegal(enc_illegal),
+        .integ_busy(integ_busy),
+        .step(step), .dir(dir),
+        .integ_start(integ_start), .integ_n(integ_n),
+        .pos_index(pos_index), .pos_count(pos_count), .pos_flags(pos_flags),
+        .busy(seq_busy), .done(seq_done), .timeout_err(seq_timeout), .aborted(seq_aborted),
+        .acc_clear(acc_clear), .acc_finish(acc_finish)
+    );
+
+    // ---------------------------------------------------------------- window integrator
+    wire          win_valid, win_ready;
+    wire [NW-1:0] win_n;
+    wire [SW-1:0] win_sum;
+    wire [QW-1:0] win_sumsq;
+    wire [TW-1:0] win_tag;
+
+    window_integrator #(.DW(DW), .NW(NW), .TW(TW)) u_win (
+        .clk(clk), .rst(rst),
+        .start(integ_start), .n_samples(integ_n),
+        .tag_in({pos_count, pos_flags, pos_index}), .busy(integ_busy),
+        .s_axis_tvalid(smp_valid), .s_axis_tdata(smp_data),
+        .m_axis_tvalid(win_valid), .m_axis_tready(win_ready),
+        .m_axis_n(win_n), .m_axis_sum(win_sum), .m_axis_sumsq(win_sumsq),
+        .m_axis_tag(win_tag)
+    );
+
+    // The record goes to the FIFO and to the accumulator in the same beat.
+    wire fifo_in_ready, c2a_in_ready;
+    assign win_ready = fifo_in_ready && c2a_in_ready;
+
+    // ---------------------------------------------------------------- record FIFO
+    wire            rec_valid, rec_pop;
+    wire [RECW-1:0] rec_data;
+    wire [LW-1:0]   rec_level;
+
+    fifo_sync #(.W(RECW), .DEPTH(FIFO_DEPTH)) u_fifo (
+        .clk(clk), .rst(rst), .clear(ctl_fifo_clear),
+        .s_axis_tvalid(win_valid && c2a_in_ready), .s_axis_tready(fifo_in_ready),
+        .s_axis_tdata({win_sumsq, win_sum, win_n, win_tag}),
+        .m_axis_tvalid(rec_valid), .m_axis_tready(rec_pop), .m_axis_tdata(rec_data),
+        .level(rec_level)
+    );
+
+    // ---------------------------------------------------------------- CORDIC accumulation
+    wire          ang_valid, ang_ready;
+    wire [31:0]   ang_theta;
+    wire [SW-1:0] ang_sum;
+    wire          acc_busy, acc_heading_valid;
+    wire [XW-1:0] acc_x, acc_y;
+    wire [PW:0]   acc_n;
+    wire [31:0]   acc_heading;
+    wire [MW-1:0] acc_magnitude;
+
+    count_to_angle #(.CPR(CPR), .CW(CW), .TW(SW)) u_angle (
+        .clk(clk), .rst(rst),
+        .s_axis_tvalid(win_valid && fifo_in_ready), .s_axis_tready(c2a_in_ready),
+        .s_axis_count(win_tag[TW-1 -: CW]), .s_axis_tuser(win_sum),
+        .m_axis_tvalid(ang_valid), .m_axis_tready(ang_ready),
+        .m_axis_angle(ang_theta), .m_axis_tuser(ang_sum)
+    );
+
+    // The sequencer's finish comes once the last record left the integrator; it reaches the
+    // accumulator only when every record sent has been accumulated, so none is still on its
+    // way through count_to_angle.
+    reg [PW:0] rec_sent;
+    reg        finish_pending;
+    wire       acc_finish_go = finish_pending && (acc_n == rec_sent) && !acc_busy;
+
+    always @(posedge clk) begin
+        if (rst || acc_clear) begin
+            rec_sent       <= {(PW + 1){1'b0}};
+            finish_pending <= 1'b0;
+        end else begin
+            if (win_valid && win_ready) rec_sent <= rec_sent + 1'b1;
+            if (acc_finish) finish_pending <= 1'b1;
+            else if (acc_finish_go) finish_pending <= 1'b0;
+        end
+    end
+
+    seek_accumulator #(.SW(SW), .G(G), .PW(PW), .ITER(ITER)) u_acc (
+        .clk(clk), .rst(rst),
+        .clear(acc_clear), .finish(acc_finish_go),
+        .s_axis_tvalid(ang_valid), .s_axis_tready(ang_ready),
+        .s_axis_angle(ang_theta), .s_axis_sum(ang_sum),
+        .acc_x(acc_x), .acc_y(acc_y), .acc_n(acc_n),
+        .heading(acc_heading), .magnitude(acc_magnitude),
+        .heading_valid(acc_heading_valid), .busy(acc_busy)
+    );
+
+    // ---------------------------------------------------------------- serial link
+    wire       rx_valid;
+    wire [7:0] rx_data;
+    wire       req_valid, req_ready;
+    wire [7:0] req_seq, req_cmd, req_status, req_addr, req_count;
+    wire [31:0] req_wdata;
+    wire       tx_valid, tx_ready;
+    wire [7:0] tx_data;
+
+    uart_rx #(.CLKS_PER_BIT(CLKS_PER_BIT)) u_urx (
+        .clk(clk), .rst(rst), .rx(uart_rx),
+        .m_axis_tvalid(rx_valid), .m_axis_tdata(rx_data), .frame_err()
+    );
+
+    frame_rx #(.TIMEOUT_CLKS(FRAME_TIMEOUT_CLKS)) u_frx (
+        .clk(clk), .rst(rst),
+        .s_axis_tvalid(rx_valid), .s_axis_tdata(rx_data),
+        .m_axis_tvalid(req_valid), .m_axis_tready(req_ready),
+        .m_axis_seq(req_seq), .m_axis_cmd(req_cmd), .m_axis_status(req_status),
+        .m_axis_addr(req_addr), .m_axis_count(req_count), .m_axis_wdata(req_wdata)
+    );
+
+    reg_bridge #(.NREGS(64)) u_bridge (
+        .clk(clk), .rst(rst),
+        .s_axis_tvalid(req_valid), .s_axis_tready(req_ready),
+        .s_axis_seq(req_seq), .s_axis_cmd(req_cmd), .s_axis_status(req_status),
+        .s_axis_addr(req_addr), .s_axis_count(req_count), .s_axis_wdata(req_wdata),
+        .m_axis_tvalid(tx_valid), .m_axis_tready(tx_ready), .m_axis_tdata(tx_data),
+        .reg_addr(reg_addr), .reg_wr(reg_wr), .reg_wdata(reg_wdata),
+        .reg_rd(reg_rd), .reg_rdata(reg_rdata), .reg_writable(reg_writable)
+    );
+
+    uart_tx #(.CLKS_PER_BIT(CLKS_PER_BIT)) u_utx (
+        .clk(clk), .rst(rst),
+        .s_axis_tvalid(tx_valid), .s_axis_tready(tx_ready), .s_axis_tdata(tx_data),
+        .tx(uart_tx)
+    );
+
+    nsfpga_regs #(
+        .CLK_HZ(CLK_HZ), .CPR(CPR), .CW(CW), .DW(DW), .NW(NW), .SW(SW), .QW(QW), .G(G),
+        .ITER(ITER), .PW(PW), .XW(XW), .MW(MW), .ADC_FS_UV(ADC_FS_UV), .RECW(RECW), .LW(LW)
+    ) u_regs (
+        .clk(clk), .rst(rst),
+        .reg_addr(reg_addr), .reg_wr(reg_wr), .reg_wdata(reg_wdata),
+        .reg_rd(reg_rd), .reg_rdata(reg_rdata), .reg_writable(reg_writable),
+        .cfg_npos(cfg_npos), .cfg_step_int(cfg_step_int), .cfg_step_frac(cfg_step_frac),
+        .cfg_settle(cfg_settle), .cfg_window(cfg_window), .cfg_step_half(cfg_step_half),
+        .cfg_stable(cfg_stable), .cfg_timeout(cfg_timeout),
+        .ctl_start(ctl_start), .ctl_abort(ctl_abort), .ctl_fifo_clear(ctl_fifo_clear),
+        .seq_busy(seq_busy), .seq_done(seq_done), .seq_timeout(seq_timeout),
+        .seq_aborted(seq_aborted), .pos_index(pos_index), .enc_count(enc_count),
+        .enc_illegal_count(enc_illegal_count), .adc_last(adc_last),
+        .rec_valid(rec_valid), .rec_data(rec_data), .rec_level(rec_level), .rec_pop(rec_pop),
+        .acc_busy(acc_busy), .acc_heading_valid(acc_heading_valid),
+        .acc_x(acc_x), .acc_y(acc_y), .acc_n(acc_n),
+        .acc_heading(acc_heading), .acc_magnitude(acc_magnitude)
+    );
+
+    assign led_busy  = seq_busy || acc_busy;
+    assign led_done  = seq_done;
+    assign led_error = seq_timeout || seq_aborted;
+
+endmodule
+`default_nettype wire

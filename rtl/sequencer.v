@@ -1,0 +1,267 @@
+// sequencer: indexes the turntable through cfg_npos positions and acquires one window at
+// each.
+//
+// start (pulse, while idle): c0 = enc_count; the target accumulator T (a count with 32
+// fractional bits) = c0 . 2^31 (the +1/2 rounds); target 0 = c0. npos and the step are
+// latched here; the timing registers are read live. Per position i:
+//   MOVE    check arrival; if not arrived give a step pulse (step high cfg_step_half
+//           clocks, then low cfg_step_half clocks; 0 is taken as 1) and check again.
+//           Arrived: d = (target - enc_count) mod CPR is 0 or >= CPR/2 (reached or
+//           passed). The check is made before every step pulse, so there is no step when
+//           already there.
+//   STABLE  wait until the encoder has not changed (enc_moved low) for cfg_stable
+//           consecutive clocks (the quiet time already spent in the last step counts).
+//           Reaching this is "in position".
+//   SETTLE  wait cfg_settle clocks, then pulse integ_start and latch pos_count.
+//   ACQ     wait until integ_busy falls (the record was accepted downstream), then
+//           T += step_int . step_frac (mod CPR . 2^32), next target = T >> 32.
+// Timeout: cfg_timeout != 0 and the position not in place within cfg_timeout clocks of
+// the first clock of its move (the clocks of MOVE and STABLE) -> timeout_err, done, stop.
+// abort (pulse, while busy): stop at once (done, aborted); the integrator may finish.
+// After the last record was accepted: acc_finish pulse, done. npos = 0 ends at once
+// (done, no acc_finish).
+// Exact timing, in rising edges: start at edge s -> acc_clear after s, first arrival
+// check at edge s+1 (with the enc_count of that edge); a step decided at edge e is high
+// after edges e .. e+h-1, the next check is at edge e+2h (h = cfg_step_half). Arrival at
+// edge A -> stability checked at edges A+1, A+2, ...: in position at the first such edge
+// P where enc_moved was low at the last cfg_stable edges up to P. integ_start is high
+// after edge P+1+cfg_settle (pos_count = enc_count at that edge). integ_busy is not
+// looked at in the clock after integ_start; the first edge E after that with
+// integ_busy low starts the next position (first check at E+1) or finishes (acc_finish
+// after E). Timeout at edge M+cfg_timeout-1, M the position's first check edge.
+// pos_flags: bit0 MOVED = enc_moved at an edge of ACQ (from the edge after integ_start);
+// bit1 ILLEGAL = enc_illegal at an edge from the position's start edge (s or E) on.
+// pos_index, pos_count stay fixed and pos_flags only gains bits while integ_busy.
+`default_nettype none
+
+module sequencer #(
+    parameter CPR = 460800,
+    parameter CW  = $clog2(CPR),
+    parameter NW  = 20,
+    parameter PW  = 12
+) (
+    input  wire          clk,
+    input  wire          rst,
+    input  wire          start,
+    /* verilator lint_off SYMRSVDWORD */
+    input  wire          abort,
+    /* verilator lint_on SYMRSVDWORD */
+    input  wire [PW:0]   cfg_npos,
+    input  wire [CW-1:0] cfg_step_int,
+    input  wire [31:0]   cfg_step_frac,
+    input  wire [31:0]   cfg_settle,
+    input  wire [NW-1:0] cfg_window,
+    input  wire [15:0]   cfg_step_half,
+    input  wire [15:0]   cfg_stable,
+    input  wire [31:0]   cfg_timeout,
+    input  wire [CW-1:0] enc_count,
+    input  wire          enc_moved,
+    input  wire          enc_illegal,
+    input  wire          integ_busy,
+
+    output reg           step,
+    output wire          dir,
+    output reg           integ_start,
+    output wire [NW-1:0] integ_n,
+    output reg  [15:0]   pos_index,
+    output reg  [CW-1:0] pos_count,
+    output reg  [15:0]   pos_flags,
+    output wire          busy,
+    output reg           done,
+    output reg           timeout_err,
+    output reg           aborted,
+    output reg           acc_clear,
+    output reg           acc_finish,
+    // extra status outputs
+    output wire [CW-1:0] target,        // current position's target count
+    output wire          in_position    // settling or acquiring the current position
+);
+
+    localparam [2:0] S_IDLE   = 3'd0,
+                     S_MOVE   = 3'd1,   // arrival check (entry of a position)
+                     S_HIGH   = 3'd2,   // step high
+                     S_LOW    = 3'd3,   // step low; arrival check at its end
+                     S_STABLE = 3'd4,
+                     S_SETTLE = 3'd5,
+                     S_ACQ    = 3'd6;
+
+    localparam [CW+1:0] CPR_X  = CPR;
+    localparam [CW+1:0] CPR_X2 = 2 * CPR;
+    localparam [CW:0]   HALF   = (CPR + 1) / 2;    // d >= CPR/2  <=>  d >= ceil(CPR/2)
+
+    reg [2:0]    state;
+    reg [CW-1:0] t_int;          // T = t_int . t_frac, 0 <= t_int < CPR
+    reg [31:0]   t_frac;
+    reg [CW-1:0] step_int_l;
+    reg [31:0]   step_frac_l;
+    reg [PW:0]   npos_l;
+    reg [15:0]   step_timer;
+    reg [16:0]   quiet;          // consecutive edges with enc_moved low, saturating
+    reg [31:0]   settle_cnt;
+    reg [31:0]   move_cnt;       // edges of this position's move before the current one
+    reg          acq_first;      // the edge right after integ_start
+
+    assign dir         = 1'b1;
+    assign integ_n     = cfg_window;
+    assign busy        = (state != S_IDLE);
+    assign target      = t_int;
+    assign in_position = (state == S_SETTLE) || (state == S_ACQ);
+
+    // Arrival: d = (target - enc_count) mod CPR is 0 or >= CPR/2.
+    wire [CW:0] diff    = {1'b0, t_int} - {1'b0, enc_count};
+    wire [CW:0] d_mod   = diff[CW] ? diff + CPR_X[CW:0] : diff;
+    wire        arrived = (d_mod == {(CW+1){1'b0}}) || (d_mod >= HALF);
+
+    wire [15:0] half    = (cfg_step_half == 16'd0) ? 16'd1 : cfg_step_half;
+
+    // Stability: quiet_now = consecutive edges, this one included, with enc_moved low.
+    wire [16:0] quiet_now = enc_moved ? 17'd0
+                          : (quiet == 17'h1FFFF ? quiet : quiet + 1'b1);
+    wire        stable_ok = (quiet_now >= {1'b0, cfg_stable});
+
+    wire        time_up   = (cfg_timeout != 32'd0) && (move_cnt + 1'b1 >= cfg_timeout);
+
+    // Next target: T + step mod CPR . 2^32 (t_int < CPR, step_int < 2^CW < 2 CPR).
+    wire [32:0]   frac_sum = {1'b0, t_frac} + {1'b0, step_frac_l};
+    wire [CW+1:0] int_sum  = {2'b00, t_int} + {2'b00, step_int_l} + {{(CW+1){1'b0}}, frac_sum[32]};
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire [CW+1:0] int_mod  = (int_sum >= CPR_X2) ? int_sum - CPR_X2
+                           : (int_sum >= CPR_X)  ? int_sum - CPR_X : int_sum;
+    /* verilator lint_on UNUSEDSIGNAL */
+
+    wire [16:0] idx_next = {1'b0, pos_index} + 1'b1;
+    wire        last_pos = (idx_next >= {{(16-PW){1'b0}}, npos_l});
+
+    always @(posedge clk) begin
+        quiet <= quiet_now;
+        if (rst) begin
+            state       <= S_IDLE;
+            step        <= 1'b0;
+            integ_start <= 1'b0;
+            pos_index   <= 16'd0;
+            pos_count   <= {CW{1'b0}};
+            pos_flags   <= 16'd0;
+            done        <= 1'b0;
+            timeout_err <= 1'b0;
+            aborted     <= 1'b0;
+            acc_clear   <= 1'b0;
+            acc_finish  <= 1'b0;
+            t_int       <= {CW{1'b0}};
+            t_frac      <= 32'd0;
+            step_int_l  <= {CW{1'b0}};
+            step_frac_l <= 32'd0;
+            npos_l      <= {(PW+1){1'b0}};
+            step_timer  <= 16'd0;
+            settle_cnt  <= 32'd0;
+            move_cnt    <= 32'd0;
+            acq_first   <= 1'b0;
+        end else begin
+            integ_start <= 1'b0;
+            acc_clear   <= 1'b0;
+            acc_finish  <= 1'b0;
+            // the current position's ILLEGAL flag (cleared where a position starts)
+            if (enc_illegal && state != S_IDLE)
+                pos_flags[1] <= 1'b1;
+
+            if (state == S_IDLE) begin
+                if (start) begin
+                    done        <= 1'b0;
+                    timeout_err <= 1'b0;
+                    aborted     <= 1'b0;
+                    acc_clear   <= 1'b1;
+                    t_int       <= enc_count;
+                    t_frac      <= 32'h8000_0000;
+                    step_int_l  <= cfg_step_int;
+                    step_frac_l <= cfg_step_frac;
+                    npos_l      <= cfg_npos;
+                    pos_index   <= 16'd0;
+                    pos_flags   <= {14'd0, enc_illegal, 1'b0};
+                    move_cnt    <= 32'd0;
+                    if (cfg_npos == {(PW+1){1'b0}}) begin
+                        done  <= 1'b1;
+                    end else begin
+                        state <= S_MOVE;
+                    end
+                end
+            end else if (abort) begin
+                state   <= S_IDLE;
+                step    <= 1'b0;
+                done    <= 1'b1;
+                aborted <= 1'b1;
+            end else begin
+                case (state)
+                    S_MOVE, S_HIGH, S_LOW, S_STABLE: begin
+                        move_cnt <= move_cnt + 1'b1;
+                        // in position this edge?
+                        if (state == S_STABLE && stable_ok) begin
+                            state      <= S_SETTLE;
+                            settle_cnt <= 32'd0;
+                        end else if (time_up) begin
+                            state       <= S_IDLE;
+                            step        <= 1'b0;
+                            done        <= 1'b1;
+                            timeout_err <= 1'b1;
+                        end else begin
+                            case (state)
+                                S_HIGH: begin
+                                    if (step_timer == 16'd0) begin
+                                        step       <= 1'b0;
+                                        step_timer <= half - 1'b1;
+                                        state      <= S_LOW;
+                                    end else begin
+                                        step_timer <= step_timer - 1'b1;
+                                    end
+                                end
+                                S_MOVE, S_LOW: begin
+                                    if (state == S_LOW && step_timer != 16'd0) begin
+                                        step_timer <= step_timer - 1'b1;
+                                    end else if (arrived) begin
+                                        state <= S_STABLE;
+                                    end else begin
+                                        step       <= 1'b1;
+                                        step_timer <= half - 1'b1;
+                                        state      <= S_HIGH;
+                                    end
+                                end
+                                default: ;   // S_STABLE: keep waiting
+                            endcase
+                        end
+                    end
+                    S_SETTLE: begin
+                        if (settle_cnt >= cfg_settle) begin
+                            integ_start <= 1'b1;
+                            pos_count   <= enc_count;
+                            acq_first   <= 1'b1;
+                            state       <= S_ACQ;
+                        end else begin
+                            settle_cnt <= settle_cnt + 1'b1;
+                        end
+                    end
+                    S_ACQ: begin
+                        acq_first <= 1'b0;
+                        if (!acq_first && !integ_busy) begin
+                            if (last_pos) begin
+                                state      <= S_IDLE;
+                                done       <= 1'b1;
+                                acc_finish <= 1'b1;
+                            end else begin
+                                t_int     <= int_mod[CW-1:0];
+                                t_frac    <= frac_sum[31:0];
+                                pos_index <= idx_next[15:0];
+                                pos_flags <= {14'd0, enc_illegal, 1'b0};
+                                move_cnt  <= 32'd0;
+                                state     <= S_MOVE;
+                            end
+                        end else if (enc_moved) begin
+                            pos_flags[0] <= 1'b1;
+                        end
+                    end
+                    default: state <= S_IDLE;
+                endcase
+            end
+        end
+    end
+
+endmodule
+
+`default_nettype wire

@@ -1,0 +1,375 @@
+// nsfpga-sim: the Verilated nsfpga_top inside a C++ plant, its UART on a pseudo-terminal.
+//
+// One loop iteration is one clk period. On start-up the program prints one line of JSON on
+// stdout, {"pty": "/dev/pts/N", "truth": {...}}, and from then on writes to stderr only. It
+// runs until SIGTERM/SIGINT, until stdin reaches EOF (the launching host holds a pipe to
+// it), until its parent dies (PR_SET_PDEATHSIG) or until --max-cycles clocks.
+#include <poll.h>
+#include <sys/prctl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <deque>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "Vnsfpga_top.h"
+#include "plant.h"
+#include "pty_uart.h"
+#include "verilated.h"
+
+#ifndef NSFPGA_CLKS_PER_BIT
+#define NSFPGA_CLKS_PER_BIT 8  // must match the -GCLKS_PER_BIT the core is built with
+#endif
+#ifndef NSFPGA_DW
+#define NSFPGA_DW 24
+#endif
+
+namespace {
+
+constexpr uint64_t kResetClks = 8;
+constexpr uint64_t kServiceMask = 255;     // poll the pty every 256 clocks
+constexpr int kIdlePollMs = 2;
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+struct Options {
+    nsfpga::PlantConfig plant;
+    uint64_t max_cycles = 0;   // 0: no limit
+    uint64_t trace_every = 0;  // 0: no trace
+    bool report_cps = false;
+    bool use_stdin = true;
+};
+
+const char kUsage[] =
+    "usage: nsfpga-sim [options]\n"
+    "The nsfpga core (Verilated) in a simulated turntable/encoder/gyro/ADC; its UART on a pty.\n"
+    "Prints one JSON line {\"pty\": ..., \"truth\": {...}} on stdout, then runs until\n"
+    "SIGTERM/SIGINT, EOF on stdin, the parent's death or --max-cycles.\n"
+    "  --heading-deg X        heading psi, the truth (default 0)\n"
+    "  --latitude-deg X       latitude, -90 < X < 90 (default 45)\n"
+    "  --amplitude-v X        gyro amplitude (default 3.23 V * cos(lat) / cos(45 deg))\n"
+    "  --bias-v X             gyro bias R (default 0.1)\n"
+    "  --drift-uv-s X         linear drift, uV per simulated second (default 0)\n"
+    "  --noise-mv X           noise sigma of one real 0.5 s window mean (default 2.1)\n"
+    "  --seed N               random seed (default 1)\n"
+    "  --window-samples N     ADC samples in one simulated window (default 16)\n"
+    "  --adc-period-clks N    clocks per ADC conversion, >= 2 (default 64)\n"
+    "  --counts-per-step X    encoder counts per step pulse (default 16)\n"
+    "  --step-error-counts X  sigma of the indexing error per step (default 0.3)\n"
+    "  --clks-per-count N     the table moves at most 1 count per N clocks (default 4)\n"
+    "  --start-count X        initial table angle in counts (default 0)\n"
+    "  --seconds-per-clk X    simulated instrument seconds per clock (default 1e-4)\n"
+    "  --adc-fs-v X           ADC full scale in volts (default 10)\n"
+    "  --cpr N                encoder counts per revolution (default 460800)\n"
+    "  --max-cycles N         exit after N clocks (default: no limit)\n"
+    "  --report-cps           print simulated clocks per second to stderr on exit\n"
+    "  --trace-every N        print the plant state to stderr every N clocks\n"
+    "  --no-stdin             do not watch stdin for EOF\n"
+    "  --help                 this text\n";
+
+[[noreturn]] void bad(const std::string& msg) {
+    std::fprintf(stderr, "nsfpga-sim: %s (see --help)\n", msg.c_str());
+    std::exit(2);
+}
+
+double to_double(const std::string& name, const char* s) {
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(s, &end);
+    if (end == s || *end != '\0' || errno != 0 || !std::isfinite(v))
+        bad("--" + name + ": not a finite number: '" + s + "'");
+    return v;
+}
+
+long long to_int(const std::string& name, const char* s, long long lo, long long hi) {
+    char* end = nullptr;
+    errno = 0;
+    const long long v = std::strtoll(s, &end, 10);
+    if (end == s || *end != '\0' || errno != 0) bad("--" + name + ": not an integer: '" + s + "'");
+    if (v < lo || v > hi)
+        bad("--" + name + ": " + s + " outside " + std::to_string(lo) + ".." + std::to_string(hi));
+    return v;
+}
+
+uint64_t to_u64(const std::string& name, const char* s) {
+    char* end = nullptr;
+    errno = 0;
+    if (*s == '-' || *s == '+') bad("--" + name + ": not an unsigned integer: '" + s + "'");
+    const unsigned long long v = std::strtoull(s, &end, 10);
+    if (end == s || *end != '\0' || errno != 0)
+        bad("--" + name + ": not an unsigned integer: '" + s + "'");
+    return v;
+}
+
+void require(bool ok, const std::string& msg) {
+    if (!ok) bad(msg);
+}
+
+Options parse(int argc, char** argv) {
+    Options o;
+    nsfpga::PlantConfig& p = o.plant;
+    bool amplitude_given = false;
+    for (int i = 1; i < argc; ++i) {
+        std::string arg = argv[i];
+        if (arg.rfind("--", 0) != 0) bad("unexpected argument '" + arg + "'");
+        std::string name = arg.substr(2);
+        const char* value = nullptr;
+        const size_t eq = name.find('=');
+        if (eq != std::string::npos) {
+            value = argv[i] + 2 + eq + 1;
+            name = name.substr(0, eq);
+        }
+        auto flag = [&]() {
+            if (value) bad("--" + name + " takes no value");
+        };
+        auto val = [&]() -> const char* {
+            if (value) return value;
+            if (i + 1 >= argc) bad("--" + name + " needs a value");
+            return argv[++i];
+        };
+        if (name == "help") {
+            flag();
+            std::fputs(kUsage, stdout);
+            std::exit(0);
+        } else if (name == "report-cps") {
+            flag();
+            o.report_cps = true;
+        } else if (name == "no-stdin") {
+            flag();
+            o.use_stdin = false;
+        } else if (name == "heading-deg") {
+            p.heading_deg = to_double(name, val());
+        } else if (name == "latitude-deg") {
+            p.latitude_deg = to_double(name, val());
+            require(std::fabs(p.latitude_deg) < 90.0, "--latitude-deg must be within -90..90");
+        } else if (name == "amplitude-v") {
+            p.amplitude_v = to_double(name, val());
+            require(p.amplitude_v >= 0.0, "--amplitude-v must be >= 0");
+            amplitude_given = true;
+        } else if (name == "bias-v") {
+            p.bias_v = to_double(name, val());
+        } else if (name == "drift-uv-s") {
+            p.drift_uv_s = to_double(name, val());
+        } else if (name == "noise-mv") {
+            p.noise_mv = to_double(name, val());
+            require(p.noise_mv >= 0.0, "--noise-mv must be >= 0");
+        } else if (name == "seed") {
+            p.seed = to_u64(name, val());
+        } else if (name == "window-samples") {
+            p.window_samples = static_cast<int>(to_int(name, val(), 1, 1 << 20));
+        } else if (name == "adc-period-clks") {
+            p.adc_period_clks = static_cast<int>(to_int(name, val(), 2, 1 << 30));
+        } else if (name == "counts-per-step") {
+            p.counts_per_step = to_double(name, val());
+            require(p.counts_per_step > 0.0, "--counts-per-step must be > 0");
+        } else if (name == "step-error-counts") {
+            p.step_error_counts = to_double(name, val());
+            require(p.step_error_counts >= 0.0, "--step-error-counts must be >= 0");
+        } else if (name == "clks-per-count") {
+            p.clks_per_count = static_cast<int>(to_int(name, val(), 1, 1 << 20));
+        } else if (name == "start-count") {
+            p.start_count = to_double(name, val());
+        } else if (name == "seconds-per-clk") {
+            p.seconds_per_clk = to_double(name, val());
+            require(p.seconds_per_clk > 0.0, "--seconds-per-clk must be > 0");
+        } else if (name == "adc-fs-v") {
+            p.adc_fs_v = to_double(name, val());
+            require(p.adc_fs_v > 0.0, "--adc-fs-v must be > 0");
+        } else if (name == "cpr") {
+            p.cpr = to_int(name, val(), 4, 1LL << 31);
+        } else if (name == "max-cycles") {
+            o.max_cycles = to_u64(name, val());
+        } else if (name == "trace-every") {
+            o.trace_every = to_u64(name, val());
+            require(o.trace_every >= 1, "--trace-every must be >= 1");
+        } else {
+            bad("unknown option '--" + name + "'");
+        }
+    }
+    if (!amplitude_given) p.amplitude_v = nsfpga::default_amplitude_v(p.latitude_deg);
+    p.adc_bits = NSFPGA_DW;
+    return o;
+}
+
+std::string json_string(const std::string& s) {
+    std::string out = "\"";
+    for (const char c : s) {
+        if (c == '"' || c == '\\') {
+            out += '\\';
+            out += c;
+        } else if (static_cast<unsigned char>(c) < 0x20) {
+            char buf[8];
+            std::snprintf(buf, sizeof buf, "\\u%04x", c);
+            out += buf;
+        } else {
+            out += c;
+        }
+    }
+    return out + "\"";
+}
+
+void print_startup(const std::string& pty, const Options& o) {
+    const nsfpga::PlantConfig& p = o.plant;
+    double heading = std::fmod(p.heading_deg, 360.0);
+    if (heading < 0.0) heading += 360.0;
+    std::printf(
+        "{\"pty\": %s, \"truth\": {\"heading_deg\": %.17g, \"amplitude_v\": %.17g, "
+        "\"bias_v\": %.17g, \"latitude_deg\": %.17g, \"noise_mv\": %.17g, "
+        "\"drift_uv_s\": %.17g, \"seed\": %llu, \"cpr\": %lld, \"clks_per_bit\": %d, "
+        "\"adc_fs_v\": %.17g, \"window_samples\": %d, \"adc_period_clks\": %d, "
+        "\"counts_per_step\": %.17g, \"step_error_counts\": %.17g, \"clks_per_count\": %d, "
+        "\"start_count\": %.17g, \"seconds_per_clk\": %.17g, \"adc_bits\": %d}}\n",
+        json_string(pty).c_str(), heading, p.amplitude_v, p.bias_v, p.latitude_deg, p.noise_mv,
+        p.drift_uv_s, static_cast<unsigned long long>(p.seed), static_cast<long long>(p.cpr),
+        NSFPGA_CLKS_PER_BIT, p.adc_fs_v, p.window_samples, p.adc_period_clks, p.counts_per_step,
+        p.step_error_counts, p.clks_per_count, p.start_count, p.seconds_per_clk, p.adc_bits);
+    std::fflush(stdout);
+}
+
+void install_signals() {
+    struct sigaction sa {};
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGTERM, &sa, nullptr);
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGHUP, &sa, nullptr);
+    std::signal(SIGPIPE, SIG_IGN);
+}
+
+// Returns false when stdin reached EOF (or is unusable).
+bool drain_stdin() {
+    char buf[256];
+    for (;;) {
+        const ssize_t n = read(STDIN_FILENO, buf, sizeof buf);
+        if (n > 0) return true;  // input is ignored; only its end matters
+        if (n == 0) return false;
+        if (errno == EINTR) continue;
+        return errno == EAGAIN || errno == EWOULDBLOCK;
+    }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const Options opt = parse(argc, argv);
+
+    const pid_t parent = getppid();
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) return 0;
+    install_signals();
+
+    std::unique_ptr<nsfpga::PtyPort> port;
+    try {
+        port = std::make_unique<nsfpga::PtyPort>();
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "nsfpga-sim: cannot open a pseudo-terminal: %s\n", e.what());
+        return 1;
+    }
+
+    nsfpga::Plant plant(opt.plant);
+    nsfpga::UartTx host_to_core(NSFPGA_CLKS_PER_BIT);
+    nsfpga::UartRx core_to_host(NSFPGA_CLKS_PER_BIT);
+    std::deque<uint8_t> rx_queue;
+
+    auto ctx = std::make_unique<VerilatedContext>();
+    auto top = std::make_unique<Vnsfpga_top>(ctx.get(), "TOP");
+
+    print_startup(port->path(), opt);
+    fflush(stdout);
+    dup2(STDERR_FILENO, STDOUT_FILENO);  // from here on nothing reaches the host's pipe
+
+    auto apply_pins = [&](bool rst, bool rx) {
+        const nsfpga::PlantPins& pins = plant.pins();
+        top->rst = rst;
+        top->enc_a = pins.enc_a;
+        top->enc_b = pins.enc_b;
+        top->enc_z = pins.enc_z;
+        top->adc_drdy = pins.adc_drdy;
+        top->adc_data = pins.adc_data;
+        top->uart_rx = rx;
+    };
+
+    top->clk = 0;
+    apply_pins(true, true);
+    top->eval();
+
+    const uint64_t grace = 4096 + 64ULL * NSFPGA_CLKS_PER_BIT;
+    uint64_t last_active = 0;
+    bool stdin_open = opt.use_stdin;
+    const auto t0 = std::chrono::steady_clock::now();
+
+    while (!g_stop) {
+        if (opt.max_cycles && plant.cycle() >= opt.max_cycles) break;
+
+        top->clk = 1;
+        top->eval();
+        ctx->timeInc(1);
+        const bool busy = top->led_busy;
+        const bool tx_line = top->uart_tx;
+        plant.clock(top->step, top->dir);
+        const uint64_t cyc = plant.cycle();
+        const bool in_reset = cyc <= kResetClks;
+
+        uint8_t byte = 0;
+        if (!in_reset && core_to_host.tick(tx_line, byte)) port->send(&byte, 1);
+        const bool rx_line = in_reset ? true : host_to_core.tick(rx_queue);
+
+        apply_pins(cyc < kResetClks, rx_line);
+        top->clk = 0;
+        top->eval();
+        ctx->timeInc(1);
+
+        if (opt.trace_every && cyc % opt.trace_every == 0) {
+            const nsfpga::PlantPins& p = plant.pins();
+            std::fprintf(stderr, "T %llu %d %d %.6f %.6f %lld %d %d %d %d %d\n",
+                         static_cast<unsigned long long>(cyc), int(top->step), int(top->dir),
+                         plant.commanded_counts(), plant.angle_counts(),
+                         static_cast<long long>(plant.count()), int(p.enc_a), int(p.enc_b),
+                         int(p.enc_z), int(p.adc_drdy), plant.adc_code());
+        }
+
+        if ((cyc & kServiceMask) != 0) continue;
+
+        port->flush();
+        const bool active = busy || host_to_core.busy() || !rx_queue.empty()
+                            || core_to_host.busy();
+        if (active) last_active = cyc;
+        const bool idle = cyc - last_active > grace;
+        pollfd fds[2] = {{port->master_fd(), POLLIN, 0}, {STDIN_FILENO, POLLIN, 0}};
+        if (idle && port->output_pending()) fds[0].events |= POLLOUT;
+        const int nfds = stdin_open ? 2 : 1;
+        const int r = poll(fds, nfds, idle ? kIdlePollMs : 0);
+        if (r < 0) continue;  // EINTR: g_stop is checked at the top
+        if (fds[0].revents & POLLIN) {
+            if (port->read_into(rx_queue) > 0) last_active = cyc;
+        }
+        if (fds[0].revents & POLLOUT) port->flush();
+        if (stdin_open && fds[1].revents) {
+            if ((fds[1].revents & POLLNVAL) || !(fds[1].revents & POLLIN) || !drain_stdin())
+                break;  // EOF or hangup on stdin: the host is gone
+        }
+    }
+
+    top->final();
+    if (core_to_host.framing_errors())
+        std::fprintf(stderr, "nsfpga-sim: %llu framing errors on uart_tx\n",
+                     static_cast<unsigned long long>(core_to_host.framing_errors()));
+    if (opt.report_cps) {
+        const double s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::fprintf(stderr, "nsfpga-sim: %llu clocks in %.3f s: %.0f clocks/s\n",
+                     static_cast<unsigned long long>(plant.cycle()), s,
+                     s > 0 ? static_cast<double>(plant.cycle()) / s : 0.0);
+    }
+    return 0;
+}
