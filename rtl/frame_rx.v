@@ -43,7 +43,8 @@ module frame_rx #(
     output reg  [31:0] m_axis_wdata
 );
     localparam TW = $clog2(TIMEOUT_CLKS + 1);
-    localparam [TW-1:0] T_LAST = TIMEOUT_CLKS - 1;
+    localparam integer T_LAST_I = TIMEOUT_CLKS - 1;
+    localparam [TW-1:0] T_LAST = T_LAST_I[TW-1:0];
 
     localparam [7:0] SYNC_BYTE = 8'hA5;
     localparam [7:0] CMD_READ  = 8'h01,
@@ -52,7 +53,8 @@ module frame_rx #(
                      STS_BAD_CRC = 8'h01,
                      STS_BAD_CMD = 8'h02,
                      STS_BAD_LEN = 8'h03;
-    localparam [7:0] MAX_CNT = MAX_COUNT;
+    localparam integer MAX_COUNT_I = MAX_COUNT;
+    localparam [7:0] MAX_CNT = MAX_COUNT_I[7:0];
 
     localparam [2:0] S_SYNC  = 3'd0,
                      S_LEN   = 3'd1,

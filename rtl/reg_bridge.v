@@ -49,7 +49,8 @@ module reg_bridge #(
     input  wire [31:0] reg_rdata,
     input  wire        reg_writable
 );
-    localparam [8:0] NREGS9 = NREGS;
+    localparam integer NREGS_I = NREGS;
+    localparam [8:0] NREGS9 = NREGS_I[8:0];
     localparam [7:0] REPLY_SYNC = 8'h5A;
     localparam [7:0] CMD_READ   = 8'h01,
                      CMD_WRITE  = 8'h02;

@@ -32,8 +32,10 @@ module uart_rx #(
     output reg        frame_err
 );
     localparam CW = $clog2(CLKS_PER_BIT);
-    localparam [CW-1:0] FULL_LAST = CLKS_PER_BIT - 1;       // clocks per bit - 1
-    localparam [CW-1:0] HALF_LAST = CLKS_PER_BIT / 2 - 1;   // start edge to mid start bit - 1
+    localparam integer FULL_I = CLKS_PER_BIT - 1;           // clocks per bit - 1
+    localparam integer HALF_I = CLKS_PER_BIT / 2 - 1;       // start edge to mid start bit - 1
+    localparam [CW-1:0] FULL_LAST = FULL_I[CW-1:0];
+    localparam [CW-1:0] HALF_LAST = HALF_I[CW-1:0];
 
     localparam [2:0] S_IDLE  = 3'd0,
                      S_START = 3'd1,

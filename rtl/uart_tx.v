@@ -22,7 +22,8 @@ module uart_tx #(
     output reg        tx
 );
     localparam CW = (CLKS_PER_BIT > 1) ? $clog2(CLKS_PER_BIT) : 1;
-    localparam [CW-1:0] FULL_LAST = CLKS_PER_BIT - 1;
+    localparam integer FULL_I = CLKS_PER_BIT - 1;
+    localparam [CW-1:0] FULL_LAST = FULL_I[CW-1:0];
 
     reg          busy;
     reg [CW-1:0] cnt;

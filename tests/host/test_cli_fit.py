@@ -1,0 +1,308 @@
+"""`nsfpga fit` (and the seek options) through the real console script."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import subprocess
+import sys
+import types
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from nsfpga import cli
+from nsfpga.estimators import crb_arcsec, fit_ls, wrap_deg_diff
+from nsfpga.records import RecordWriter
+from nsfpga.report import JSON_KEYS, format_dms
+
+ROOT = Path(__file__).resolve().parents[2]
+SCRIPT = ROOT / ".venv" / "bin" / "nsfpga"
+CPR = 460_800
+TRUTH_DEG = 194.9167
+AMPLITUDE_V = 3.23
+NOISE_V = 2.1e-3
+
+
+def run(*args: str) -> subprocess.CompletedProcess[str]:
+    cmd = [str(SCRIPT)] if SCRIPT.exists() else [sys.executable, "-m", "nsfpga.cli"]
+    env = dict(os.environ)
+    env.pop("NSFPGA_DEBUG", None)
+    return subprocess.run(
+        [*cmd, *args], capture_output=True, text=True, timeout=60, env=env, check=False
+    )
+
+
+def model_csv(
+    path: Path,
+    n: int = 90,
+    heading: float = TRUTH_DEG,
+    noise: float = NOISE_V,
+    cpr: int = CPR,
+    seed: int = 1,
+    comment_cpr: bool = False,
+) -> tuple[np.ndarray, np.ndarray]:
+    """A plain CSV (header encoder,gyro_v,t_s plus an ignored column) from the model."""
+    rng = np.random.default_rng(seed)
+    enc = np.floor(np.arange(n) * cpr / n + 0.5).astype(np.int64) % cpr
+    theta = 2 * np.pi * enc / cpr
+    y = 0.4 + AMPLITUDE_V * np.cos(theta - math.radians(heading)) + rng.normal(0, noise, n)
+    lines = [f"# cpr={cpr}"] if comment_cpr else []
+    lines.append("index,encoder,gyro_v,t_s,label")
+    lines += [f"{i},{e},{v!r},{3.0 * i},p{i}" for i, (e, v) in enumerate(zip(enc, y, strict=True))]
+    path.write_text("\n".join(lines) + "\n")
+    return theta, y
+
+
+def check_error(proc: subprocess.CompletedProcess[str], code: int, *needles: str) -> str:
+    assert proc.returncode == code, (proc.returncode, proc.stdout, proc.stderr)
+    assert "Traceback" not in proc.stdout + proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1, proc.stderr
+    assert lines[0].startswith("nsfpga: error: ")
+    for needle in needles:
+        assert needle in lines[0], lines[0]
+    return lines[0]
+
+
+def test_fit_json(tmp_path: Path) -> None:
+    p = tmp_path / "seek.csv"
+    theta, y = model_csv(p)
+    proc = run("fit", str(p), "--json")
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout)
+    assert set(JSON_KEYS) - {"truth_heading_deg"} <= set(out)
+    assert "truth_heading_deg" not in out
+    assert out["source"] == "file"
+    assert out["records_file"] == str(p)
+    assert out["method"] == "ls"
+    assert out["positions"] == 90
+    assert out["complete"] is True
+    assert out["onchip_heading_deg"] is None
+    assert out["host_formula_heading_deg"] is None
+    crb = crb_arcsec(90, NOISE_V, AMPLITUDE_V)
+    assert abs(wrap_deg_diff(out["heading_deg"], TRUTH_DEG) * 3600) < 5 * crb
+    assert out["sigma_arcsec"] == pytest.approx(crb, rel=0.3)
+    assert out["amplitude_v"] == pytest.approx(AMPLITUDE_V, rel=1e-3)
+    assert out["bias_v"] == pytest.approx(0.4, abs=1e-3)
+    assert out["residual_std_v"] == pytest.approx(NOISE_V, rel=0.3)
+    # The subprocess reports exactly what the library computes.
+    fit = fit_ls(theta, y)
+    assert out["heading_deg"] == pytest.approx(fit.heading_deg, abs=1e-12)
+    assert out["residual_sum_v"] == pytest.approx(fit.residual_sum_v, abs=1e-12)
+
+
+def test_fit_text(tmp_path: Path) -> None:
+    p = tmp_path / "seek.csv"
+    theta, y = model_csv(p, n=91, heading=359.999, noise=0.0)
+    proc = run("fit", str(p))
+    assert proc.returncode == 0, proc.stderr
+    fit = fit_ls(theta, y)
+    assert abs(wrap_deg_diff(fit.heading_deg, 359.999)) < 1e-9
+    assert format_dms(fit.heading_deg) in proc.stdout
+    for word in ("heading", "amplitude", "bias", "residual std", "positions", "91", "ls", str(p)):
+        assert word in proc.stdout
+    assert proc.stderr == ""
+
+
+@pytest.mark.parametrize("heading", [0.0, 180.0, 359.999, 45.5])
+def test_fit_headings_and_cpr(tmp_path: Path, heading: float) -> None:
+    p = tmp_path / "c.csv"
+    model_csv(p, n=7, heading=heading, noise=0.0, cpr=1000)
+    proc = run("fit", str(p), "--json", "--cpr", "1000")
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout)
+    assert 0.0 <= out["heading_deg"] < 360.0
+    assert abs(wrap_deg_diff(out["heading_deg"], heading)) * 3600 < 1e-6
+    # Without --cpr the default 460800 gives a wrong heading; the metadata line fixes it.
+    q = tmp_path / "m.csv"
+    model_csv(q, n=7, heading=heading, noise=0.0, cpr=1000, comment_cpr=True)
+    out2 = json.loads(run("fit", str(q), "--json").stdout)
+    assert abs(wrap_deg_diff(out2["heading_deg"], heading)) * 3600 < 1e-6
+
+
+def test_fit_seek_records_file(tmp_path: Path) -> None:
+    """A records file written by RecordWriter: truth, status and the on-chip heading."""
+    rng = np.random.default_rng(3)
+    lsb = 10.0 / 2**23
+    n = 36
+    w = RecordWriter(
+        "sim", cpr=CPR, adc_fs_v=10.0, folder=tmp_path,
+        meta={"positions": n, "truth_heading_deg": TRUTH_DEG},
+    )
+    for i in range(n):
+        enc = round(i * CPR / n) % CPR
+        v = 0.1 + AMPLITUDE_V * math.cos(2 * math.pi * enc / CPR - math.radians(TRUTH_DEG))
+        window = 1000
+        sum_y = round((v + rng.normal(0, NOISE_V)) / lsb * window)
+        w.write(i, enc, window, sum_y, sum_y * sum_y // window, 0)
+    w.finish("complete", onchip_heading_deg=TRUTH_DEG + 1e-4, host_formula_heading_deg=TRUTH_DEG)
+    out = json.loads(run("fit", str(w.path), "--json").stdout)
+    assert out["truth_heading_deg"] == TRUTH_DEG
+    assert out["complete"] is True
+    assert out["error_arcsec"] == pytest.approx(
+        wrap_deg_diff(out["heading_deg"], TRUTH_DEG) * 3600, abs=1e-9
+    )
+    assert abs(out["error_arcsec"]) < 5 * crb_arcsec(n, NOISE_V, AMPLITUDE_V)
+    assert out["onchip_minus_host_arcsec"] == pytest.approx(0.36, abs=1e-6)
+    text = run("fit", str(w.path)).stdout
+    assert "truth" in text and "error" in text and "on-chip" in text
+
+
+def test_fit_incomplete_file(tmp_path: Path) -> None:
+    w = RecordWriter("serial", cpr=CPR, adc_fs_v=10.0, folder=tmp_path)
+    for i in range(8):
+        enc = i * CPR // 16
+        w.write(i, enc, 10, round(1e6 * math.cos(2 * math.pi * enc / CPR)), 0, 0)
+    w.finish("incomplete: index timeout at position 8")
+    proc = run("fit", str(w.path), "--json")
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout)
+    assert out["complete"] is False
+    assert out["positions"] == 8
+    assert abs(wrap_deg_diff(out["heading_deg"], 0.0)) * 3600 < 1e-3
+    assert "incomplete" in run("fit", str(w.path)).stdout
+
+
+GOOD = "encoder,gyro_v\n0,1\n115200,0\n230400,-1\n345600,0\n"
+BAD_INPUTS = [
+    ("empty", "", [], "empty"),
+    ("comments", "# nsfpga records v1\n", [], "no header"),
+    ("nocol", "encoder,volts\n0,1\n1,2\n2,3\n3,4\n", [], "'gyro_v'"),
+    ("text", "encoder,gyro_v\n0,1\n1,x\n2,3\n3,4\n", [], "line 3"),
+    ("nan", "encoder,gyro_v\n0,1\n1,2\n2,nan\n3,4\n", [], "line 4"),
+    ("inf", "encoder,gyro_v\n0,1\n1,2\n2,3\n3,inf\n", [], "line 5"),
+    ("few", "encoder,gyro_v\n0,1\n1,2\n2,3\n", [], "at least 4"),
+    ("frac", "encoder,gyro_v\n0,1\n1.5,2\n2,3\n3,4\n", [], "whole count"),
+    ("range", "encoder,gyro_v\n0,1\n460800,2\n2,3\n3,4\n", [], "outside"),
+    ("negative", "encoder,gyro_v\n0,1\n-3,2\n2,3\n3,4\n", [], "outside"),
+    ("same", "encoder,gyro_v\n5,1\n5,2\n5,3\n5,4\n", [], "same"),
+    ("two-angles", "encoder,gyro_v\n0,1\n230400,2\n0,3\n230400,4\n", [], "two directions"),
+    ("cpr-zero", GOOD, ["--cpr", "0"], "positive"),
+    ("cpr-negative", GOOD, ["--cpr", "-4"], "positive"),
+    ("cpr-small", GOOD, ["--cpr", "1000"], "outside 0..999"),
+    ("meta-cpr", "# cpr=x\n" + GOOD, [], "cpr"),
+]
+
+
+@pytest.mark.parametrize(
+    ("name", "content", "extra", "needle"), BAD_INPUTS, ids=[b[0] for b in BAD_INPUTS]
+)
+def test_fit_bad_input(tmp_path: Path, name: str, content: str, extra: list, needle: str) -> None:
+    p = tmp_path / f"{name}.csv"
+    p.write_text(content)
+    line = check_error(run("fit", str(p), *extra), 2, needle)
+    assert str(p) in line
+
+
+def test_fit_bad_paths(tmp_path: Path) -> None:
+    check_error(run("fit", str(tmp_path / "missing.csv")), 2, "no such file", "missing.csv")
+    check_error(run("fit", str(tmp_path)), 2, "directory")
+    b = tmp_path / "bin.csv"
+    b.write_bytes(bytes(range(128, 256)))
+    check_error(run("fit", str(b)), 2, "not a text")
+
+
+@pytest.mark.parametrize(
+    "args",
+    [["fit"], ["fit", "a.csv", "--cpr", "abc"], ["fit", "a.csv", "--bogus"], [], ["frobnicate"],
+     ["seek", "--positions", "ten"], ["seek", "--sim-heading", "nan"]],
+)
+def test_usage_errors(args: list[str]) -> None:
+    proc = run(*args)
+    assert proc.returncode == 2
+    assert "Traceback" not in proc.stdout + proc.stderr
+    assert "usage:" in proc.stderr and "error:" in proc.stderr
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["fit", "--help"], "gyro_v"),
+        (["seek", "--help"], "--sim-noise-mv"),
+        (["--help"], "seek"),
+    ],
+)
+def test_help(args: list[str], needle: str) -> None:
+    proc = run(*args)
+    assert proc.returncode == 0
+    assert needle in proc.stdout and "usage:" in proc.stdout
+    assert proc.stderr == ""
+
+
+def test_help_explains_defaults() -> None:
+    text = run("seek", "--help").stdout
+    for default in ("115200", "90", "194.9167", "45.0", "2.1", "(default: 1)"):
+        assert default in text
+    assert "fit" in run("--help").stdout
+
+
+SEEK_BAD = [
+    (["--positions", "3"], "--positions"),
+    (["--positions", "4097"], "--positions"),
+    (["--baud", "0"], "--baud"),
+    (["--baud", "-9600"], "--baud"),
+    (["--sim-latitude", "90"], "--sim-latitude"),
+    (["--sim-latitude", "-90"], "--sim-latitude"),
+    (["--sim-latitude", "123"], "--sim-latitude"),
+    (["--sim-noise-mv", "-0.1"], "--sim-noise-mv"),
+    (["--sim-seed", "-1"], "--sim-seed"),
+]
+
+
+@pytest.mark.parametrize(("args", "needle"), SEEK_BAD, ids=[" ".join(a) for a, _ in SEEK_BAD])
+def test_seek_option_errors(
+    args: list[str], needle: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert cli.main(["seek", *args]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("nsfpga: error: ") and needle in err[0]
+
+
+def test_seek_option_error_subprocess() -> None:
+    check_error(run("seek", "--positions", "3"), 2, "--positions")
+
+
+def test_seek_dispatch(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The handler passes the parsed options to nsfpga.seek.run_seek_command."""
+    seen: list = []
+    fake = types.ModuleType("nsfpga.seek")
+    fake.run_seek_command = lambda args: seen.append(args) or 7  # type: ignore[attr-defined]
+    monkeypatch.setitem(sys.modules, "nsfpga.seek", fake)
+    assert cli.main(["seek"]) == 7
+    a = seen[0]
+    assert (a.port, a.baud, a.positions, a.json, a.save) == (None, 115200, 90, False, None)
+    assert (a.sim_heading, a.sim_latitude, a.sim_seed, a.sim_noise_mv) == (194.9167, 45.0, 1, 2.1)
+    argv = ["seek", "--port", "socket://localhost:1", "--baud", "9600", "--positions", "5",
+            "--json", "--save", "/tmp/x", "--sim-heading", "10", "--sim-latitude", "-30",
+            "--sim-seed", "4", "--sim-noise-mv", "0"]
+    assert cli.main(argv) == 7
+    b = seen[1]
+    assert (b.port, b.baud, b.positions, b.json, b.save) == (
+        "socket://localhost:1", 9600, 5, True, "/tmp/x"
+    )
+    assert (b.sim_heading, b.sim_latitude, b.sim_seed, b.sim_noise_mv) == (10.0, -30.0, 4, 0.0)
+
+
+def test_errors_from_handlers(monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]):
+    from nsfpga.errors import DeviceError
+
+    monkeypatch.delenv("NSFPGA_DEBUG", raising=False)
+
+    def raise_(exc: BaseException):
+        def handler(args):
+            raise exc
+        return handler
+
+    cases = [
+        (KeyboardInterrupt(), 130, "nsfpga: interrupted"),
+        (DeviceError("no reply from\nthe port"), 1, "nsfpga: error: no reply from the port"),
+        (ZeroDivisionError("oops"), 1, "nsfpga: error: internal error: ZeroDivisionError"),
+    ]
+    for exc, code, start in cases:
+        monkeypatch.setattr(cli, "_cmd_fit", raise_(exc))
+        assert cli.main(["fit", "x.csv"]) == code
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and err[0].startswith(start), err

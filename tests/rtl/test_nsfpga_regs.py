@@ -1,0 +1,185 @@
+"""nsfpga_regs: the register file against the register map in host/nsfpga/regmap.py."""
+
+from __future__ import annotations
+
+import json
+import os
+import random
+
+import cocotb
+from cocotb.clock import Clock
+from cocotb.triggers import ClockCycles, ReadOnly, RisingEdge
+
+from hdl_runner import rtl_sources, run_block
+from nsfpga import regmap
+
+A = regmap.ADDR
+PARAMS = {"CLK_HZ": 12_345_678, "CPR": 460800, "ADC_FS_UV": 10_000_000}
+CW, DW, NW, G, ITER, PW = 19, 24, 20, 16, 30, 12
+SW, QW = DW + NW, 2 * DW - 1 + NW
+XW = SW + G + 2 + PW
+MW = XW + 2
+
+
+def pack_record(index: int, flags: int, count: int, n: int, s: int, sq: int) -> int:
+    """The record FIFO word, fields from the LSB: index, flags, count, n, sum, sumsq."""
+    word = index | flags << 16 | count << 32
+    word |= n << (32 + CW)
+    word |= (s & ((1 << SW) - 1)) << (32 + CW + NW)
+    word |= sq << (32 + CW + NW + SW)
+    return word
+
+
+async def reset(dut) -> None:
+    cocotb.start_soon(Clock(dut.clk, 10, unit="ns").start())
+    for name in ("reg_wr", "reg_rd", "reg_addr", "reg_wdata", "seq_busy", "seq_done",
+                 "seq_timeout", "seq_aborted", "pos_index", "enc_count", "enc_illegal_count",
+                 "adc_last", "rec_valid", "rec_data", "rec_level", "acc_busy",
+                 "acc_heading_valid", "acc_x", "acc_y", "acc_n", "acc_heading",
+                 "acc_magnitude"):
+        getattr(dut, name).value = 0
+    dut.rst.value = 1
+    await ClockCycles(dut.clk, 3)
+    dut.rst.value = 0
+    await RisingEdge(dut.clk)
+
+
+async def read(dut, addr: int) -> int:
+    dut.reg_addr.value = addr
+    dut.reg_rd.value = 1
+    await RisingEdge(dut.clk)
+    dut.reg_rd.value = 0
+    await RisingEdge(dut.clk)
+    await ReadOnly()
+    value = int(dut.reg_rdata.value)
+    await RisingEdge(dut.clk)
+    return value
+
+
+async def write(dut, addr: int, value: int) -> dict[str, int]:
+    """Write; returns the pulse outputs seen the clock after."""
+    dut.reg_addr.value = addr
+    dut.reg_wdata.value = value
+    await ReadOnly()
+    writable = int(dut.reg_writable.value)
+    await RisingEdge(dut.clk)
+    dut.reg_wr.value = 1
+    await RisingEdge(dut.clk)
+    dut.reg_wr.value = 0
+    await ReadOnly()
+    pulses = {n: int(getattr(dut, n).value)
+              for n in ("ctl_start", "ctl_abort", "ctl_fifo_clear", "rec_pop")}
+    pulses["writable"] = writable
+    await RisingEdge(dut.clk)
+    return pulses
+
+
+@cocotb.test()
+async def identity_and_constants(dut):
+    await reset(dut)
+    p = json.loads(os.environ.get("NSFPGA_PARAMS", "{}"))
+    assert await read(dut, A["ID"]) == regmap.ID_MAGIC
+    assert await read(dut, A["VERSION"]) == regmap.VERSION
+    assert await read(dut, A["CLK_HZ"]) == p["CLK_HZ"]
+    assert await read(dut, A["CPR"]) == p["CPR"]
+    assert await read(dut, A["ADC_FS_UV"]) == p["ADC_FS_UV"]
+    caps = await read(dut, A["CAPS"])
+    assert (caps & 0xFF, caps >> 8 & 0xFF, caps >> 16 & 0xFF, caps >> 24) == (ITER, G, SW, DW)
+
+
+@cocotb.test()
+async def writable_map_matches(dut):
+    await reset(dut)
+    rng = random.Random(1)
+    for addr in range(256):
+        dut.reg_addr.value = addr
+        await ReadOnly()
+        reg = regmap.BY_ADDR.get(addr)
+        expect = reg is not None and reg.access in ("rw", "wo")
+        assert int(dut.reg_writable.value) == expect, hex(addr)
+        await RisingEdge(dut.clk)
+    widths = {"NPOS": PW + 1, "STEP_INT": CW, "WINDOW_N": NW, "STEP_HALF": 16,
+              "STABLE_CLKS": 16}
+    for reg in regmap.REGISTERS:
+        if reg.access != "rw":
+            continue
+        value = rng.getrandbits(32)
+        await write(dut, reg.addr, value)
+        assert await read(dut, reg.addr) == value & ((1 << widths.get(reg.name, 32)) - 1), \
+            reg.name
+
+
+@cocotb.test()
+async def ctrl_pulses(dut):
+    await reset(dut)
+    for bitname in ("START", "ABORT", "FIFO_CLEAR"):
+        mask = regmap.bit("CTRL", bitname)
+        pulses = await write(dut, A["CTRL"], mask)
+        key = {"START": "ctl_start", "ABORT": "ctl_abort", "FIFO_CLEAR": "ctl_fifo_clear"}
+        for name, v in pulses.items():
+            if name.startswith("ctl_"):
+                assert v == (name == key[bitname]), (bitname, name)
+        await ReadOnly()
+        assert int(dut.ctl_start.value) == 0  # one clock only
+        await RisingEdge(dut.clk)
+
+
+@cocotb.test()
+async def status_bits(dut):
+    await reset(dut)
+    names = {"seq_busy": "BUSY", "seq_done": "DONE", "seq_timeout": "TIMEOUT",
+             "seq_aborted": "ABORTED", "acc_heading_valid": "HEADING_VALID",
+             "acc_busy": "ACC_BUSY"}
+    for sig, bitname in names.items():
+        getattr(dut, sig).value = 1
+        assert await read(dut, A["STATUS"]) == regmap.bit("STATUS", bitname)
+        getattr(dut, sig).value = 0
+
+
+@cocotb.test()
+async def record_window_and_pop(dut):
+    await reset(dut)
+    rng = random.Random(2)
+    for _ in range(20):
+        index, flags = rng.getrandbits(16), rng.getrandbits(16)
+        count, n = rng.randrange(460800), rng.randrange(1, 1 << NW)
+        s = rng.randrange(-(1 << (SW - 1)), 1 << (SW - 1))
+        sq = rng.getrandbits(QW)
+        dut.rec_valid.value = 1
+        dut.rec_data.value = pack_record(index, flags, count, n, s, sq)
+        words = [await read(dut, A[f"REC_{i}"]) for i in range(8)]
+        assert words[0] == index << 16 | flags
+        assert words[1] == count and words[2] == n
+        assert words[3] | words[4] << 32 == s & ((1 << 64) - 1)
+        assert words[5] | words[6] << 32 | words[7] << 64 == sq
+        wrong = await write(dut, A["REC_POP"], index ^ 1)
+        assert wrong["rec_pop"] == 0
+        right = await write(dut, A["REC_POP"], index)
+        assert right["rec_pop"] == 1
+    dut.rec_valid.value = 0
+    assert (await write(dut, A["REC_POP"], 0))["rec_pop"] == 0
+
+
+@cocotb.test()
+async def accumulator_words(dut):
+    await reset(dut)
+    rng = random.Random(3)
+    for _ in range(10):
+        x = rng.randrange(-(1 << (XW - 1)), 1 << (XW - 1))
+        y = rng.randrange(-(1 << (XW - 1)), 1 << (XW - 1))
+        m = rng.getrandbits(MW)
+        dut.acc_x.value = x & ((1 << XW) - 1)
+        dut.acc_y.value = y & ((1 << XW) - 1)
+        dut.acc_magnitude.value = m
+        dut.acc_heading.value = h = rng.getrandbits(32)
+        dut.acc_n.value = n = rng.getrandbits(PW + 1)
+        w = [await read(dut, A["ACC_X0"] + i) for i in range(11)]
+        join = [w[0] | w[1] << 32 | w[2] << 64, w[3] | w[4] << 32 | w[5] << 64]
+        assert join[0] == x & ((1 << 96) - 1) and join[1] == y & ((1 << 96) - 1)
+        assert w[6] == n and w[7] == h
+        assert w[8] | w[9] << 32 | w[10] << 64 == m
+
+
+def test_nsfpga_regs(sim: str) -> None:
+    run_block(sim, "nsfpga_regs", rtl_sources("nsfpga_regs"), "test_nsfpga_regs",
+              parameters=PARAMS)
