@@ -37,7 +37,8 @@ module quad_decoder #(
     output reg            index
 );
 
-    localparam [CW-1:0] CMAX = CPR - 1;
+    localparam integer  CMAX_I = CPR - 1;
+    localparam [CW-1:0] CMAX   = CMAX_I[CW-1:0];
 
     wire a_s, b_s, z_s;
     sync_ff #(.W(3), .STAGES(2)) u_sync (

@@ -85,9 +85,12 @@ module sequencer #(
                      S_SETTLE = 3'd5,
                      S_ACQ    = 3'd6;
 
-    localparam [CW+1:0] CPR_X  = CPR;
-    localparam [CW+1:0] CPR_X2 = 2 * CPR;
-    localparam [CW:0]   HALF   = (CPR + 1) / 2;    // d >= CPR/2  <=>  d >= ceil(CPR/2)
+    localparam integer  CPR_I  = CPR;
+    localparam integer  CPR2_I = 2 * CPR;
+    localparam integer  HALF_I = (CPR + 1) / 2;    // d >= CPR/2  <=>  d >= ceil(CPR/2)
+    localparam [CW+1:0] CPR_X  = CPR_I[CW+1:0];
+    localparam [CW+1:0] CPR_X2 = CPR2_I[CW+1:0];
+    localparam [CW:0]   HALF   = HALF_I[CW:0];
 
     reg [2:0]    state;
     reg [CW-1:0] t_int;          // T = t_int . t_frac, 0 <= t_int < CPR

@@ -48,6 +48,7 @@ struct Options {
     uint64_t trace_every = 0;  // 0: no trace
     bool report_cps = false;
     bool use_stdin = true;
+    bool idle_wait = true;
 };
 
 const char kUsage[] =
@@ -75,6 +76,7 @@ const char kUsage[] =
     "  --report-cps           print simulated clocks per second to stderr on exit\n"
     "  --trace-every N        print the plant state to stderr every N clocks\n"
     "  --no-stdin             do not watch stdin for EOF\n"
+    "  --no-idle              never sleep while the core is idle (benchmarks)\n"
     "  --help                 this text\n";
 
 [[noreturn]] void bad(const std::string& msg) {
@@ -147,6 +149,9 @@ Options parse(int argc, char** argv) {
         } else if (name == "no-stdin") {
             flag();
             o.use_stdin = false;
+        } else if (name == "no-idle") {
+            flag();
+            o.idle_wait = false;
         } else if (name == "heading-deg") {
             p.heading_deg = to_double(name, val());
         } else if (name == "latitude-deg") {
@@ -218,21 +223,42 @@ std::string json_string(const std::string& s) {
     return out + "\"";
 }
 
+// Shortest of %.15g / %.17g that reads back as the same double.
+std::string num(double v) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.15g", v);
+    if (std::strtod(buf, nullptr) != v) std::snprintf(buf, sizeof buf, "%.17g", v);
+    return buf;
+}
+
 void print_startup(const std::string& pty, const Options& o) {
     const nsfpga::PlantConfig& p = o.plant;
     double heading = std::fmod(p.heading_deg, 360.0);
     if (heading < 0.0) heading += 360.0;
-    std::printf(
-        "{\"pty\": %s, \"truth\": {\"heading_deg\": %.17g, \"amplitude_v\": %.17g, "
-        "\"bias_v\": %.17g, \"latitude_deg\": %.17g, \"noise_mv\": %.17g, "
-        "\"drift_uv_s\": %.17g, \"seed\": %llu, \"cpr\": %lld, \"clks_per_bit\": %d, "
-        "\"adc_fs_v\": %.17g, \"window_samples\": %d, \"adc_period_clks\": %d, "
-        "\"counts_per_step\": %.17g, \"step_error_counts\": %.17g, \"clks_per_count\": %d, "
-        "\"start_count\": %.17g, \"seconds_per_clk\": %.17g, \"adc_bits\": %d}}\n",
-        json_string(pty).c_str(), heading, p.amplitude_v, p.bias_v, p.latitude_deg, p.noise_mv,
-        p.drift_uv_s, static_cast<unsigned long long>(p.seed), static_cast<long long>(p.cpr),
-        NSFPGA_CLKS_PER_BIT, p.adc_fs_v, p.window_samples, p.adc_period_clks, p.counts_per_step,
-        p.step_error_counts, p.clks_per_count, p.start_count, p.seconds_per_clk, p.adc_bits);
+    std::string t;
+    auto add = [&t](const char* key, const std::string& value) {
+        if (!t.empty()) t += ", ";
+        t += std::string("\"") + key + "\": " + value;
+    };
+    add("heading_deg", num(heading));
+    add("amplitude_v", num(p.amplitude_v));
+    add("bias_v", num(p.bias_v));
+    add("latitude_deg", num(p.latitude_deg));
+    add("noise_mv", num(p.noise_mv));
+    add("drift_uv_s", num(p.drift_uv_s));
+    add("seed", std::to_string(p.seed));
+    add("cpr", std::to_string(p.cpr));
+    add("clks_per_bit", std::to_string(NSFPGA_CLKS_PER_BIT));
+    add("adc_fs_v", num(p.adc_fs_v));
+    add("adc_bits", std::to_string(p.adc_bits));
+    add("window_samples", std::to_string(p.window_samples));
+    add("adc_period_clks", std::to_string(p.adc_period_clks));
+    add("counts_per_step", num(p.counts_per_step));
+    add("step_error_counts", num(p.step_error_counts));
+    add("clks_per_count", std::to_string(p.clks_per_count));
+    add("start_count", num(p.start_count));
+    add("seconds_per_clk", num(p.seconds_per_clk));
+    std::printf("{\"pty\": %s, \"truth\": {%s}}\n", json_string(pty).c_str(), t.c_str());
     std::fflush(stdout);
 }
 
@@ -285,7 +311,6 @@ int main(int argc, char** argv) {
     auto top = std::make_unique<Vnsfpga_top>(ctx.get(), "TOP");
 
     print_startup(port->path(), opt);
-    fflush(stdout);
     dup2(STDERR_FILENO, STDOUT_FILENO);  // from here on nothing reaches the host's pipe
 
     auto apply_pins = [&](bool rst, bool rx) {
@@ -342,9 +367,10 @@ int main(int argc, char** argv) {
 
         port->flush();
         const bool active = busy || host_to_core.busy() || !rx_queue.empty()
-                            || core_to_host.busy();
+                            || core_to_host.busy()
+                            || plant.angle_counts() != plant.commanded_counts();
         if (active) last_active = cyc;
-        const bool idle = cyc - last_active > grace;
+        const bool idle = opt.idle_wait && cyc - last_active > grace;
         pollfd fds[2] = {{port->master_fd(), POLLIN, 0}, {STDIN_FILENO, POLLIN, 0}};
         if (idle && port->output_pending()) fds[0].events |= POLLOUT;
         const int nfds = stdin_open ? 2 : 1;

@@ -192,6 +192,49 @@ def build_parser() -> argparse.ArgumentParser:
         help="simulated instrument: gyro noise of each position's window mean, mV, 1 sigma, "
         ">= 0 (default: %(default)s)",
     )
+    seek.add_argument(
+        "--quiet", action="store_true", help="no progress lines on stderr (only the report)"
+    )
+    seek.add_argument(
+        "--timing",
+        choices=("instrument", "sim"),
+        default=None,
+        help="timing written to the core: 'instrument' = the real instrument's seconds below, "
+        "converted with the core's clock; 'sim' = the simulated instrument's compressed "
+        "timing (default: 'sim' without --port, 'instrument' with it)",
+    )
+    seek.add_argument(
+        "--settle-s",
+        type=_finite_float,
+        default=2.5,
+        metavar="S",
+        help="instrument timing: gyro settling time after the turntable stops, seconds "
+        "(default: %(default)s, the paper's)",
+    )
+    seek.add_argument(
+        "--window-samples",
+        type=int,
+        default=500,
+        metavar="N",
+        help="instrument timing: ADC samples integrated per position (default: %(default)s, "
+        "0.5 s at 1 kSPS)",
+    )
+    seek.add_argument(
+        "--step-half-us",
+        type=_finite_float,
+        default=25.0,
+        metavar="US",
+        help="instrument timing: stepper pulse high and low time, microseconds "
+        "(default: %(default)s)",
+    )
+    seek.add_argument(
+        "--index-timeout-s",
+        type=_finite_float,
+        default=2.0,
+        metavar="S",
+        help="instrument timing: time allowed to reach each position, seconds "
+        "(default: %(default)s)",
+    )
     seek.set_defaults(func=_cmd_seek)
     return parser
 
@@ -246,6 +289,10 @@ def validate_seek_args(args: argparse.Namespace) -> None:
         raise InputError(f"--sim-noise-mv must be >= 0, got {args.sim_noise_mv}")
     if args.sim_seed < 0:
         raise InputError(f"--sim-seed must be >= 0, got {args.sim_seed}")
+    if args.settle_s < 0 or args.index_timeout_s <= 0 or args.step_half_us <= 0:
+        raise InputError("--settle-s must be >= 0, --index-timeout-s and --step-half-us > 0")
+    if not 1 <= args.window_samples < 2**20:
+        raise InputError(f"--window-samples must be 1..{2**20 - 1}, got {args.window_samples}")
 
 
 def _cmd_seek(args: argparse.Namespace) -> int:

@@ -50,8 +50,8 @@ def default_records_dir() -> Path:
 
 def _meta_value(value: Any) -> str:
     """A metadata value as one line of text (floats by repr, so they read back exactly)."""
-    if isinstance(value, float):
-        text = repr(value)
+    if isinstance(value, float | np.floating):
+        text = repr(float(value))
     elif isinstance(value, datetime):
         text = value.isoformat()
     else:

@@ -125,13 +125,13 @@ def _volts(value: Any) -> str:
     if v is None:
         return "n/a"
     a = abs(v)
-    if a != 0.0 and a < 1e-6:
-        return f"{v:.3g} V"
-    if a != 0.0 and a < 1e-3:
-        return f"{v * 1e6:.3f} uV"
-    if a != 0.0 and a < 1.0:
+    if a == 0.0 or a >= 0.1:
+        return f"{v:.6f} V"
+    if a >= 1e-4:
         return f"{v * 1e3:.4f} mV"
-    return f"{v:.6f} V"
+    if a >= 1e-7:
+        return f"{v * 1e6:.3f} uV"
+    return f"{v:.3g} V"
 
 
 def _arcsec(value: float | None, signed: bool = True) -> str:

@@ -207,11 +207,11 @@ def run_seek_command(args: argparse.Namespace) -> int:
             info = dev.identify()
             if args.positions > 2 ** 12:
                 raise InputError(f"--positions {args.positions}: at most 4096")
-            if sim is None and getattr(args, "timing", "instrument") == "sim":
+            use_sim = args.timing == "sim" or (args.timing is None and sim is not None)
+            if use_sim and sim is None:
                 from nsfpga.simulator import SimProfile
 
                 profile = SimProfile()
-            use_sim = sim is not None or getattr(args, "timing", "instrument") == "sim"
             timing = (_sim_timing(profile, info, args.positions) if use_sim
                       else _serial_timing(args, info))
             configure(dev, info, args.positions, timing)

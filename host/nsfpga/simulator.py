@@ -215,6 +215,7 @@ def build_simulator(profile: SimProfile | None = None, force: bool = False,
         work = Path(tempfile.mkdtemp(prefix=f".sim-{digest}-", dir=cache))
         try:
             _run_build(root, profile, vroot, work)
+            os.chmod(work, 0o755)
             if final.exists():
                 trash = Path(tempfile.mkdtemp(prefix=f".old-{digest}-", dir=cache))
                 os.rename(final, trash / "old")

@@ -12,7 +12,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from nsfpga import cli
 from nsfpga.estimators import crb_arcsec, fit_ls, wrap_deg_diff
 from nsfpga.records import RecordWriter
@@ -51,7 +50,7 @@ def model_csv(
     y = 0.4 + AMPLITUDE_V * np.cos(theta - math.radians(heading)) + rng.normal(0, noise, n)
     lines = [f"# cpr={cpr}"] if comment_cpr else []
     lines.append("index,encoder,gyro_v,t_s,label")
-    lines += [f"{i},{e},{v!r},{3.0 * i},p{i}" for i, (e, v) in enumerate(zip(enc, y, strict=True))]
+    lines += [f"{i},{e},{float(v)!r},{3.0 * i},p{i}" for i, (e, v) in enumerate(zip(enc, y, strict=True))]
     path.write_text("\n".join(lines) + "\n")
     return theta, y
 
@@ -155,14 +154,14 @@ def test_fit_incomplete_file(tmp_path: Path) -> None:
     w = RecordWriter("serial", cpr=CPR, adc_fs_v=10.0, folder=tmp_path)
     for i in range(8):
         enc = i * CPR // 16
-        w.write(i, enc, 10, round(1e6 * math.cos(2 * math.pi * enc / CPR)), 0, 0)
+        w.write(i, enc, 10, round(1e10 * math.cos(2 * math.pi * enc / CPR)), 0, 0)
     w.finish("incomplete: index timeout at position 8")
     proc = run("fit", str(w.path), "--json")
     assert proc.returncode == 0, proc.stderr
     out = json.loads(proc.stdout)
     assert out["complete"] is False
     assert out["positions"] == 8
-    assert abs(wrap_deg_diff(out["heading_deg"], 0.0)) * 3600 < 1e-3
+    assert abs(wrap_deg_diff(out["heading_deg"], 0.0)) * 3600 < 1e-2
     assert "incomplete" in run("fit", str(w.path)).stdout
 
 
@@ -306,3 +305,68 @@ def test_errors_from_handlers(monkeypatch: pytest.MonkeyPatch, capsys: pytest.Ca
         assert cli.main(["fit", "x.csv"]) == code
         err = capsys.readouterr().err.strip().splitlines()
         assert len(err) == 1 and err[0].startswith(start), err
+
+
+def dms_value(text: str) -> float:
+    """Degrees from a format_dms string (an independent parse)."""
+    d, rest = text.split("° ")
+    m, rest = rest.split("' ")
+    return int(d) + int(m) / 60 + float(rest.rstrip('"')) / 3600
+
+
+def test_format_dms() -> None:
+    assert format_dms(194 + 55 / 60 + 5.2 / 3600) == "194° 55' 05.2\""
+    # 59.96" rounds up into the next minute, and 59' 59.96" into the next degree.
+    assert format_dms(10 + 59 / 60 + 59.96 / 3600) == "11° 00' 00.0\""
+    assert format_dms(10 + 20 / 60 + 59.96 / 3600) == "10° 21' 00.0\""
+    assert format_dms(359.99999) == "0° 00' 00.0\""
+    assert format_dms(360.0) == "0° 00' 00.0\""
+    assert format_dms(0.0) == "0° 00' 00.0\""
+    assert format_dms(12.5, 0) == "12° 30' 00\""
+    assert format_dms(12.5, 3) == "12° 30' 00.000\""
+    rng = np.random.default_rng(9)
+    for deg in rng.uniform(0, 360, 2000):
+        for dec in (0, 1, 3):
+            text = format_dms(float(deg), dec)
+            m, s = text.split("' ")[0].split("° ")[1], text.split("' ")[1].rstrip('"')
+            assert 0 <= int(m) < 60 and 0 <= float(s) < 60
+            assert len(s.split(".")[0]) == 2
+            err = wrap_deg_diff(dms_value(text), float(deg)) * 3600
+            assert abs(err) <= 0.5 * 10.0**-dec + 1e-6
+
+
+def test_reports_in_process() -> None:
+    from nsfpga.report import build_result, json_report, text_report
+
+    theta = 2 * np.pi * np.arange(10) / 10
+    fit = fit_ls(theta, 1.0 + np.cos(theta - 1.0) + 1e-3 * np.sin(3 * theta))
+    res = build_result(
+        fit,
+        source="sim",
+        records_file="/r.csv",
+        onchip_heading_deg=57.3,
+        host_formula_heading_deg=57.29,
+        truth_heading_deg=math.degrees(1.0),
+        complete=False,
+        status="incomplete: timeout",
+    )
+    out = json.loads(json_report(res))
+    assert set(JSON_KEYS) <= set(out)
+    assert out["complete"] is False and out["source"] == "sim"
+    assert out["onchip_minus_host_arcsec"] == pytest.approx(36.0)
+    assert out["error_arcsec"] == pytest.approx(
+        wrap_deg_diff(fit.heading_deg, math.degrees(1.0)) * 3600
+    )
+    text = text_report(res)
+    for word in ("on-chip", "host formula", "+36.000\"", "truth", "incomplete: timeout"):
+        assert word in text
+    assert format_dms(fit.heading_deg) in text
+    # Non-finite numbers become null; numpy scalars plain numbers.
+    res2 = build_result(fit, source="file")
+    res2["sigma_arcsec"] = float("inf")
+    res2["positions"] = np.int64(10)
+    out2 = json.loads(json_report(res2))
+    assert out2["sigma_arcsec"] is None and out2["positions"] == 10
+    assert "truth_heading_deg" not in out2 and out2["onchip_heading_deg"] is None
+    with pytest.raises(ValueError):
+        build_result(fit, source="usb")

@@ -11,7 +11,6 @@ from pathlib import Path
 import numpy as np
 import platformdirs
 import pytest
-
 from nsfpga import records as records_mod
 from nsfpga.errors import InputError
 from nsfpga.records import (
@@ -35,11 +34,11 @@ def synth_records(n: int, seed: int = 1) -> list[tuple[int, int, int, int, int, 
     rng = np.random.default_rng(seed)
     out = []
     for i in range(n):
-        enc = int(math.floor(i * CPR / n + 0.5)) % CPR
+        enc = math.floor(i * CPR / n + 0.5) % CPR
         theta = 2 * math.pi * enc / CPR
         window = int(rng.integers(500, 2000))
         mean_v = 0.4 + 3.23 * math.cos(theta - math.radians(194.9167)) + rng.normal(0, 2e-3)
-        sum_y = int(round(mean_v / LSB_V * window))
+        sum_y = round(mean_v / LSB_V * window)
         sum_y2 = int(sum_y * sum_y // window)
         out.append((i, enc, window, sum_y, sum_y2, int(rng.integers(0, 4))))
     return out

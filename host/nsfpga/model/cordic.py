@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 TURN = 1 << 32
 Z_90 = 1 << 30
 Z_180 = 1 << 31
@@ -65,4 +67,38 @@ def cordic(mode: int, x: int, y: int, z: int, width: int, iters: int) -> tuple[i
         xs, ys = x >> i, y >> i  # floor shifts
         x, y, z = x - d * ys, y + d * xs, (z - d * table[i]) % TURN
         x, y = _wrap(x, width), _wrap(y, width)
+    return x, y, z
+
+
+def cordic_array(mode: int, x: np.ndarray, y: np.ndarray, z: np.ndarray, width: int,
+                 iters: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Element-wise :func:`cordic` over arrays (one mode), the same bits.
+
+    Uses int64 when every |input| < 2^60 (then no intermediate reaches 2^62), else Python
+    ints in object arrays. Returns (x, y, z) arrays of that dtype.
+    """
+    xo = np.asarray(x, dtype=object)
+    yo = np.asarray(y, dtype=object)
+    lo, hi = -(1 << (width - 3)), 1 << (width - 3)
+    if xo.size and not all(lo <= int(v) < hi for v in (*xo.ravel(), *yo.ravel())):
+        raise ValueError(f"CORDIC input does not fit in {width - 2} bits")
+    small = not xo.size or max(abs(int(v)) for v in (*xo.ravel(), *yo.ravel())) < (1 << 60)
+    dt = np.int64 if small else object
+    x = xo.astype(dt)
+    y = yo.astype(dt)
+    z = np.asarray(z, dtype=object).astype(np.int64) & (TURN - 1)
+    table = atan_table(iters)
+    if mode == ROTATE:
+        flip = (z > Z_90) & (z < Z_270)
+        z = np.where(flip, (z + Z_180) % TURN, z)
+    else:
+        flip = x < 0
+        z = np.where(flip, Z_180, 0).astype(np.int64)
+    x = np.where(flip, -x, x)
+    y = np.where(flip, -y, y)
+    for i in range(iters):
+        d = (z < Z_180) if mode == ROTATE else (y < 0)
+        xs, ys = x >> i, y >> i
+        x, y = np.where(d, x - ys, x + ys), np.where(d, y + xs, y - xs)
+        z = np.where(d, z - table[i], z + table[i]) % TURN
     return x, y, z

@@ -1,0 +1,59 @@
+"""Model of the target arithmetic of ``rtl/sequencer.v``.
+
+Position i (0-based) of a seek that starts at encoder count c0 has the target count
+
+    floor(c0 + i * (STEP_INT + STEP_FRAC / 2^32) + 1/2) mod CPR,
+
+and the host programs STEP_INT + STEP_FRAC / 2^32 = CPR / n (the fraction rounded to the
+nearest 2^-32), so any n works, odd ones and those that do not divide CPR included. The
+RTL gets there with an accumulator T = c0 * 2^32 + 2^31 to which each step adds
+STEP_INT * 2^32 + STEP_FRAC modulo CPR * 2^32; the target is T >> 32.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+from math import floor
+
+FRAC_BITS = 32
+
+
+def targets(c0: int, npos: int, step_int: int, step_frac: int, cpr: int) -> list[int]:
+    """Target counts of positions 0..npos-1 (exact rational arithmetic)."""
+    if not 0 <= c0 < cpr:
+        raise ValueError("c0 out of range")
+    if not 0 <= step_frac < 1 << FRAC_BITS:
+        raise ValueError("step_frac out of range")
+    step = step_int + Fraction(step_frac, 1 << FRAC_BITS)
+    half = Fraction(1, 2)
+    return [floor(c0 + i * step + half) % cpr for i in range(npos)]
+
+
+def targets_accumulator(c0: int, npos: int, step_int: int, step_frac: int,
+                        cpr: int) -> list[int]:
+    """The same targets the way the RTL computes them (integer accumulator)."""
+    mod = cpr << FRAC_BITS
+    t = (c0 << FRAC_BITS) + (1 << (FRAC_BITS - 1))
+    inc = (step_int << FRAC_BITS) + step_frac
+    out = []
+    for _ in range(npos):
+        out.append(t >> FRAC_BITS)
+        t = (t + inc) % mod
+    return out
+
+
+def step_registers(cpr: int, npos: int) -> tuple[int, int]:
+    """(STEP_INT, STEP_FRAC) = CPR / npos, the fraction rounded to nearest (ties up)."""
+    if npos < 1:
+        raise ValueError("npos must be >= 1")
+    q, r = divmod(cpr, npos)
+    frac = (2 * (r << FRAC_BITS) + npos) // (2 * npos)   # round(r * 2^32 / npos)
+    if frac >> FRAC_BITS:                                 # cannot happen for npos <= 2^31
+        q, frac = q + 1, frac - (1 << FRAC_BITS)
+    return q, frac
+
+
+def arrived(target: int, count: int, cpr: int) -> bool:
+    """The sequencer's in-place test: d = (target - count) mod CPR is 0 or >= CPR/2."""
+    d = (target - count) % cpr
+    return d == 0 or 2 * d >= cpr

@@ -1,0 +1,256 @@
+"""uart_rx and uart_tx (separate toplevels) against a bit-level Python model of 8N1.
+
+uart_rx is driven by the model's waveform at the exact bit time CLKS_PER_BIT * (1 + err)
+(err 0 and +-2 %, random phase against the clock); uart_tx's pin is sampled every clock and
+compared with the model's waveform for the bytes it accepted, then decoded by the model.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import random
+from pathlib import Path
+
+import cocotb
+import pytest
+from cocotb.clock import Clock
+from cocotb.triggers import ClockCycles, FallingEdge, Timer
+from cocotb.utils import get_sim_time
+
+from hdl_runner import RTL, rtl_sources, run_block
+
+CLK_PS = 10_000
+SYNC_STAGES = 2
+TMP_SYNC_FF = Path("/tmp/nsfpga_sync_ff/sync_ff.v")   # stand-in until rtl/sync_ff.v exists
+
+
+def params() -> dict:
+    return json.loads(os.environ.get("NSFPGA_PARAMS", "{}"))
+
+
+def clks_per_bit() -> int:
+    return int(params().get("CLKS_PER_BIT", 434))
+
+
+# ------------------------------------------------------------------ bit-level 8N1 model
+def uart_bits(byte: int, stop: int = 1) -> list[int]:
+    """Line levels of one character: start 0, 8 data bits LSB first, stop."""
+    return [0] + [(byte >> i) & 1 for i in range(8)] + [stop]
+
+
+def uart_decode(samples: list[int], clks: int) -> list[tuple[int, int, int]]:
+    """Characters in a per-clock waveform: (start clock, byte, stop bit), mid-bit sampling."""
+    out = []
+    i = 0
+    while i < len(samples):
+        if samples[i] == 0 and (i == 0 or samples[i - 1] == 1):
+            mid = [i + clks * b + clks // 2 for b in range(10)]
+            if mid[-1] >= len(samples):
+                break
+            bits = [samples[m] for m in mid]
+            out.append((i, sum(bits[1 + k] << k for k in range(8)), bits[9]))
+            i = mid[-1]
+        i += 1
+    return out
+
+
+# ------------------------------------------------------------------ uart_rx
+async def start_rx(dut) -> dict:
+    cocotb.start_soon(Clock(dut.clk, CLK_PS, unit="ps").start())
+    dut.rx.value = 1
+    dut.rst.value = 1
+    await ClockCycles(dut.clk, 5)
+    await FallingEdge(dut.clk)
+    dut.rst.value = 0
+    log = {"bytes": [], "errors": [], "valid_run": 0}
+    cocotb.start_soon(monitor_rx(dut, log))
+    await ClockCycles(dut.clk, 3)
+    return log
+
+
+async def monitor_rx(dut, log: dict) -> None:
+    prev = 0
+    while True:
+        await FallingEdge(dut.clk)
+        valid = int(dut.m_axis_tvalid.value)
+        if valid:
+            log["bytes"].append((get_sim_time("ps"), int(dut.m_axis_tdata.value)))
+        if int(dut.frame_err.value):
+            log["errors"].append(get_sim_time("ps"))
+        assert not (valid and prev), "m_axis_tvalid longer than one clock"
+        assert not (valid and int(dut.frame_err.value)), "tvalid and frame_err together"
+        prev = valid
+
+
+async def drive_line(dut, levels: list[int], bit_ps: float, t0: float) -> float:
+    """Put ``levels`` on rx, one per bit time from absolute time t0; return the end time."""
+    t = t0
+    for level in levels:
+        now = get_sim_time("ps")
+        if round(t - now) > 0:
+            await Timer(round(t - now), unit="ps")
+        dut.rx.value = level
+        t += bit_ps
+    now = get_sim_time("ps")
+    if round(t - now) > 0:
+        await Timer(round(t - now), unit="ps")
+    return t
+
+
+@cocotb.test()
+async def rx_random_bytes(dut) -> None:
+    """Random bytes, gaps of 0..3 bit times, at the nominal rate and at +-2 %."""
+    clks = clks_per_bit()
+    rng = random.Random(100 + clks)
+    log = await start_rx(dut)
+    for err in (0.0, 0.02, -0.02):
+        bit_ps = clks * CLK_PS * (1 + err)
+        sent, starts = [], []
+        t = get_sim_time("ps") + rng.uniform(0, CLK_PS)
+        first = len(log["bytes"])
+        for _ in range(40):
+            byte = rng.choice([0x00, 0xFF, 0x55, 0xAA, 0xA5, 0x5A, rng.randrange(256)])
+            starts.append(t)
+            t = await drive_line(dut, uart_bits(byte), bit_ps, t)
+            sent.append(byte)
+            t += rng.choice([0, 0, rng.uniform(0, 3)]) * bit_ps
+        await ClockCycles(dut.clk, 2 * clks + 4)
+        got = log["bytes"][first:]
+        assert [b for _, b in got] == sent, f"err {err:+.0%}"
+        assert not log["errors"], f"frame errors at err {err:+.0%}"
+        for (t_valid, _), t_start in zip(got, starts, strict=True):
+            # the byte comes out after the middle of its stop bit, before the stop bit ends
+            # (plus the synchroniser and one clock of edge uncertainty)
+            lo = t_start + 9.5 * bit_ps - CLK_PS
+            hi = t_start + 10 * bit_ps + (SYNC_STAGES + 2) * CLK_PS
+            assert lo <= t_valid <= hi, f"byte at {t_valid} ps, window {lo:.0f}..{hi:.0f}"
+
+
+@cocotb.test()
+async def rx_frame_error_and_break(dut) -> None:
+    """Stop bit 0: frame_err, no byte; a long break: one frame_err; good bytes after."""
+    clks = clks_per_bit()
+    rng = random.Random(200 + clks)
+    log = await start_rx(dut)
+    bit_ps = clks * CLK_PS
+    t = get_sim_time("ps")
+    expect = []
+    for _ in range(12):
+        byte = rng.randrange(256)
+        bad = rng.random() < 0.5
+        t = await drive_line(dut, uart_bits(byte, stop=0 if bad else 1), bit_ps, t)
+        if bad:
+            t = await drive_line(dut, [1], bit_ps, t)
+        else:
+            expect.append(byte)
+    n_bad = 12 - len(expect)
+    t = await drive_line(dut, [0] * 30 + [1, 1], bit_ps, t)            # break
+    for byte in (0x3C, 0xC3):
+        t = await drive_line(dut, uart_bits(byte), bit_ps, t)
+        expect.append(byte)
+    await ClockCycles(dut.clk, 2 * clks + 4)
+    assert [b for _, b in log["bytes"]] == expect
+    assert len(log["errors"]) == n_bad + 1
+
+
+@cocotb.test()
+async def rx_ignores_short_glitch(dut) -> None:
+    """A low pulse shorter than half a bit starts nothing."""
+    clks = clks_per_bit()
+    log = await start_rx(dut)
+    for width in range(1, clks // 2 + 1):
+        await FallingEdge(dut.clk)
+        dut.rx.value = 0
+        await ClockCycles(dut.clk, width)
+        dut.rx.value = 1
+        await ClockCycles(dut.clk, 12 * clks)
+    await drive_line(dut, uart_bits(0x81), clks * CLK_PS, get_sim_time("ps"))
+    await ClockCycles(dut.clk, 2 * clks)
+    assert [b for _, b in log["bytes"]] == [0x81] and not log["errors"]
+
+
+# ------------------------------------------------------------------ uart_tx
+async def run_tx(dut, byte_list: list[int], p_valid: float, rng: random.Random) -> None:
+    """Offer the bytes with random valid gaps; check tx and tready clock by clock."""
+    clks = clks_per_bit()
+    cocotb.start_soon(Clock(dut.clk, CLK_PS, unit="ps").start())
+    dut.s_axis_tvalid.value = 0
+    dut.s_axis_tdata.value = 0
+    dut.rst.value = 1
+    await ClockCycles(dut.clk, 3)
+    await FallingEdge(dut.clk)
+    dut.rst.value = 0
+    tx, ready, handshakes = [], [], []
+    pending = list(byte_list)
+    valid = 0
+    cycle = 0
+    while pending or (handshakes and cycle < handshakes[-1][0] + 10 * clks + 5):
+        await FallingEdge(dut.clk)
+        tx.append(int(dut.tx.value))
+        rdy = int(dut.s_axis_tready.value)
+        ready.append(rdy)
+        if not valid and pending and rng.random() < p_valid:
+            valid = 1
+        dut.s_axis_tvalid.value = valid
+        dut.s_axis_tdata.value = pending[0] if valid else rng.randrange(256)
+        if valid and rdy:                       # beat at the coming rising edge
+            handshakes.append((cycle + 1, pending.pop(0)))
+            valid = 0
+        cycle += 1
+    # the model waveform and ready of the accepted bytes
+    expect_tx = [1] * len(tx)
+    expect_ready = [1] * len(tx)
+    for start, byte in handshakes:
+        for b, level in enumerate(uart_bits(byte)):
+            for j in range(clks):
+                if start + b * clks + j < len(tx):
+                    expect_tx[start + b * clks + j] = level
+        for c in range(start, start + 10 * clks - 1):
+            if c < len(tx):
+                expect_ready[c] = 0
+    first_bad = next((i for i, (a, e) in enumerate(zip(tx, expect_tx, strict=True)) if a != e),
+                     None)
+    assert first_bad is None, f"tx differs from the model at clock {first_bad}"
+    assert ready == expect_ready
+    assert [b for _, b in handshakes] == byte_list
+    decoded = uart_decode(tx, clks)
+    assert [(s, b, 1) for s, b in handshakes] == decoded
+
+
+@cocotb.test()
+async def tx_back_to_back(dut) -> None:
+    """tvalid always high: one character every 10 bit times, no gap."""
+    rng = random.Random(300 + clks_per_bit())
+    await run_tx(dut, [rng.randrange(256) for _ in range(25)], 1.0, rng)
+
+
+@cocotb.test()
+async def tx_random_valid(dut) -> None:
+    """tvalid with random gaps (and changing data while not valid)."""
+    rng = random.Random(400 + clks_per_bit())
+    data = [0x00, 0xFF, 0x55, 0xAA] + [rng.randrange(256) for _ in range(25)]
+    await run_tx(dut, data, 0.05, rng)
+
+
+# ------------------------------------------------------------------ pytest
+def sync_ff_source() -> Path:
+    src = RTL / "sync_ff.v"
+    if src.exists():
+        return src
+    if not TMP_SYNC_FF.exists():
+        pytest.skip("rtl/sync_ff.v not written yet (and no stand-in in /tmp)")
+    return TMP_SYNC_FF
+
+
+@pytest.mark.parametrize("clks", [4, 8, 13])
+def test_uart_rx(sim: str, clks: int) -> None:
+    run_block(sim, "uart_rx", rtl_sources("uart_rx") + [sync_ff_source()],
+              test_module="test_uart", parameters={"CLKS_PER_BIT": clks},
+              testcase=["rx_random_bytes", "rx_frame_error_and_break", "rx_ignores_short_glitch"])
+
+
+@pytest.mark.parametrize("clks", [4, 8, 13])
+def test_uart_tx(sim: str, clks: int) -> None:
+    run_block(sim, "uart_tx", rtl_sources("uart_tx"), test_module="test_uart",
+              parameters={"CLKS_PER_BIT": clks}, testcase=["tx_back_to_back", "tx_random_valid"])
