@@ -62,7 +62,7 @@ def run(seeds: int, positions: int = 90, workers: int = 2, first_seed: int = 100
     rms = math.sqrt(sum(e * e for e in errs) / len(errs))
     mean = sum(errs) / len(errs)
     return {
-        "seeds": seeds, "positions": positions, "crb_arcsec": bound, "rms_arcsec": rms,
+        "seeds": seeds, "positions": positions, "workers": workers, "crb_arcsec": bound, "rms_arcsec": rms,
         "mean_arcsec": mean, "rms_over_crb": rms / bound,
         "max_abs_arcsec": max(abs(e) for e in errs),
         "mean_sigma_arcsec": sum(r["sigma_arcsec"] for r in results) / len(results),
@@ -81,7 +81,7 @@ def format_figures(fig: dict) -> str:
         f"  largest |error|       {fig['max_abs_arcsec']:7.2f}\"",
         f"  mean reported sigma   {fig['mean_sigma_arcsec']:7.2f}\"",
         f"  worst |on-chip - float64| {fig['worst_onchip_vs_float64_arcsec']:.4f}\"",
-        f"  mean wall time/seek   {fig['mean_wall_s']:7.2f} s (2 seeks in parallel)",
+        f"  mean wall time/seek   {fig['mean_wall_s']:7.2f} s ({fig['workers']} in parallel)",
     ])
 
 

@@ -6,6 +6,7 @@ import binascii
 import random
 
 import pytest
+
 from nsfpga import errors, protocol
 from nsfpga.protocol import (
     BadCrc,

@@ -1,0 +1,315 @@
+"""cordic against nsfpga.model.cordic (bit exact), and the model against float64.
+
+The bench drives the inputs (and m_axis_tready) at falling edges and samples at ReadOnly
+right after, so a handshake seen at falling edge f happens at rising edge f + 1.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import random
+import re
+
+import cocotb
+import numpy as np
+import pytest
+from cocotb.clock import Clock
+from cocotb.triggers import FallingEdge, ReadOnly
+
+from hdl_runner import RTL, rtl_sources, run_block
+from nsfpga.model import cordic as cm
+
+PARAM_SETS = [{}, {"W": 24, "ITER": 16}]
+TURN = 1 << 32
+RAD_PER_LSB = 2.0 * math.pi / TURN
+ARCSEC_PER_LSB = 360.0 * 3600.0 / TURN
+
+Op = tuple[int, int, int, int]  # mode, x, y, z
+
+
+def params() -> tuple[int, int]:
+    p = json.loads(os.environ.get("NSFPGA_PARAMS", "{}"))
+    return p.get("W", 78), p.get("ITER", 30)
+
+
+def special_angles() -> list[int]:
+    """At and next to 0, 90, 180, 270 and 360 degrees."""
+    return sorted({(k * (1 << 30) + d) % TURN for k in range(5) for d in range(-3, 4)}
+                  | {(k * (1 << 30) + s * (1 << e)) % TURN for k in range(4)
+                     for s in (-1, 1) for e in (8, 16, 24)})
+
+
+def vectors(rng: random.Random, w: int, n: int) -> list[tuple[int, int]]:
+    """Input vectors over all quadrants and magnitudes, within W-2 signed bits."""
+    lo, hi = -(1 << (w - 3)), (1 << (w - 3)) - 1
+    m = hi
+    out = [(0, 0), (1, 0), (0, 1), (-1, 0), (0, -1), (1, 1), (-1, -1), (2, -3),
+           (m, 0), (0, m), (lo, 0), (0, lo), (m, m), (lo, lo), (m, lo), (lo, m),
+           (m, 1), (1, m), (lo, -1), (-1, lo), (m, -m), (-m, m)]
+    while len(out) < n:
+        kind = rng.random()
+        if kind < 0.4:
+            # polar: uniform direction, log-uniform magnitude
+            r = 2.0 ** rng.uniform(0, w - 3)
+            phi = rng.uniform(0, 2 * math.pi)
+            x, y = round(r * math.cos(phi)), round(r * math.sin(phi))
+        elif kind < 0.8:
+            bx, by = rng.randrange(w - 2), rng.randrange(w - 2)
+            x, y = rng.randrange(-(1 << bx), 1 << bx), rng.randrange(-(1 << by), 1 << by)
+        elif kind < 0.9:
+            x, y = 0, rng.choice((-1, 1)) * rng.randrange(1 << rng.randrange(1, w - 2))
+            if rng.random() < 0.5:
+                x, y = y, x
+        else:
+            x = rng.choice((hi, lo, hi - rng.randrange(8), lo + rng.randrange(8)))
+            y = rng.choice((hi, lo, 0, rng.randrange(lo, hi)))
+            if rng.random() < 0.5:
+                x, y = y, x
+        out.append((max(lo, min(hi, x)), max(lo, min(hi, y))))
+    return out
+
+
+def ops(rng: random.Random, w: int, n: int, mode: int | None) -> list[Op]:
+    """n operations; mode None mixes both modes."""
+    vs = vectors(rng, w, n)
+    angles = special_angles()
+    res = []
+    for k, (x, y) in enumerate(vs):
+        z = angles[k % len(angles)] if k < len(angles) else rng.randrange(TURN)
+        md = rng.randrange(2) if mode is None else mode
+        res.append((md, x, y, z))
+    rng.shuffle(res)
+    return res
+
+
+async def reset(dut) -> None:
+    Clock(dut.clk, 10, unit="ns").start(start_high=False)
+    dut.rst.value = 1
+    dut.s_axis_tvalid.value = 0
+    dut.s_axis_mode.value = 0
+    dut.s_axis_x.value = 0
+    dut.s_axis_y.value = 0
+    dut.s_axis_z.value = 0
+    dut.m_axis_tready.value = 0
+    for _ in range(3):
+        await FallingEdge(dut.clk)
+    dut.rst.value = 0
+
+
+async def bench(dut, items: list[Op], rng: random.Random, p_valid: float, p_ready: float,
+                w: int) -> tuple[list[int], list[tuple[int, int, int, int]]]:
+    """Send the operations; return accept cycles and (cycle, x, y, z) results.
+
+    Checks on every clock that a stalled result holds its valid and data.
+    """
+    mask = (1 << w) - 1
+    pending = list(items)
+    cur: Op | None = None
+    accepted: list[int] = []
+    out: list[tuple[int, int, int, int]] = []
+    stalled: tuple[int, int, int] | None = None
+    cycle = 0
+    while len(out) < len(items):
+        await FallingEdge(dut.clk)
+        if cur is None and pending and rng.random() < p_valid:
+            cur = pending.pop(0)
+        dut.s_axis_tvalid.value = int(cur is not None)
+        if cur is not None:
+            md, x, y, z = cur
+            dut.s_axis_mode.value = md
+            dut.s_axis_x.value = x & mask
+            dut.s_axis_y.value = y & mask
+            dut.s_axis_z.value = z
+        dut.m_axis_tready.value = int(rng.random() < p_ready)
+        await ReadOnly()
+        mv = int(dut.m_axis_tvalid.value)
+        data = None
+        if mv:
+            data = (dut.m_axis_x.value.to_signed(), dut.m_axis_y.value.to_signed(),
+                    int(dut.m_axis_z.value))
+        if stalled is not None:
+            assert mv and data == stalled, f"cycle {cycle}: stalled result changed"
+        if cur is not None and int(dut.s_axis_tready.value):
+            accepted.append(cycle)
+            cur = None
+        if mv and int(dut.m_axis_tready.value):
+            out.append((cycle, *data))
+            stalled = None
+        else:
+            stalled = data
+        cycle += 1
+        assert cycle < 200 * len(items) + 100, "timeout"
+    return accepted, out
+
+
+def check(items: list[Op], out: list[tuple[int, int, int, int]], w: int, it: int) -> None:
+    assert len(out) == len(items)
+    for op, (_, x, y, z) in zip(items, out, strict=True):
+        exp = cm.cordic(*op, w, it)
+        assert (x, y, z) == exp, f"op {op}: got {(x, y, z)}, model {exp}"
+
+
+@cocotb.test()
+async def rotate_random(dut) -> None:
+    """Rotation mode: vectors over all quadrants and magnitudes, angles incl. 0/90/180/270."""
+    w, it = params()
+    rng = random.Random(21)
+    await reset(dut)
+    items = ops(rng, w, 220, cm.ROTATE)
+    _, out = await bench(dut, items, rng, 0.7, 0.7, w)
+    check(items, out, w, it)
+
+
+@cocotb.test()
+async def vector_random(dut) -> None:
+    """Vectoring mode over all quadrants, tiny to near-max magnitudes, axes."""
+    w, it = params()
+    rng = random.Random(22)
+    await reset(dut)
+    items = ops(rng, w, 220, cm.VECTOR)
+    _, out = await bench(dut, items, rng, 0.7, 0.7, w)
+    check(items, out, w, it)
+
+
+@cocotb.test()
+async def mixed_modes_backpressure(dut) -> None:
+    """Both modes interleaved under heavy output stalls."""
+    w, it = params()
+    rng = random.Random(23)
+    await reset(dut)
+    items = ops(rng, w, 80, None)
+    _, out = await bench(dut, items, rng, 0.5, 0.15, w)
+    check(items, out, w, it)
+
+
+@cocotb.test()
+async def latency_and_throughput(dut) -> None:
+    """Always valid and ready: result ITER + 2 clocks after accept, one op per ITER + 3."""
+    w, it = params()
+    rng = random.Random(24)
+    await reset(dut)
+    items = ops(rng, w, 12, None)
+    accepted, out = await bench(dut, items, rng, 1.0, 1.0, w)
+    assert [c for c, *_ in out] == [a + it + 2 for a in accepted]
+    assert all(b - a == it + 3 for a, b in zip(accepted, accepted[1:]))
+    check(items, out, w, it)
+
+
+@cocotb.test()
+async def ready_low_while_busy(dut) -> None:
+    """s_axis_tready stays low from the accept until the result is taken."""
+    w, it = params()
+    await reset(dut)
+    op = (cm.VECTOR, 3, -4, 0)
+    await FallingEdge(dut.clk)
+    dut.s_axis_tvalid.value, dut.s_axis_mode.value = 1, op[0]
+    dut.s_axis_x.value, dut.s_axis_y.value, dut.s_axis_z.value = op[1], op[2] & ((1 << w) - 1), 0
+    await ReadOnly()
+    assert int(dut.s_axis_tready.value) == 1
+    for _ in range(it + 12):
+        await FallingEdge(dut.clk)
+        dut.m_axis_tready.value = 0
+        await ReadOnly()
+        assert int(dut.s_axis_tready.value) == 0
+    assert int(dut.m_axis_tvalid.value) == 1
+    got = (dut.m_axis_x.value.to_signed(), dut.m_axis_y.value.to_signed(),
+           int(dut.m_axis_z.value))
+    assert got == cm.cordic(*op, w, it)
+    await FallingEdge(dut.clk)
+    dut.m_axis_tready.value = 1
+    dut.s_axis_tvalid.value = 0
+    await FallingEdge(dut.clk)
+    await ReadOnly()
+    assert int(dut.m_axis_tvalid.value) == 0 and int(dut.s_axis_tready.value) == 1
+
+
+@pytest.mark.parametrize("p", PARAM_SETS, ids=lambda p: "-".join(f"{k}{v}" for k, v in p.items())
+                         or "default")
+def test_cordic(sim: str, p: dict) -> None:
+    run_block(sim, "cordic", rtl_sources("cordic"), test_module="test_cordic", parameters=p)
+
+
+def test_atan_table_matches_rtl() -> None:
+    """Every literal of the RTL table equals the model table and a numpy computation."""
+    text = (RTL / "cordic.v").read_text()
+    rtl = {int(i): int(v) for i, v in re.findall(r"8'd(\d+):\s+atan_lut = 32'd(\d+);", text)}
+    assert sorted(rtl) == list(range(31))
+    assert re.search(r"default:\s+atan_lut = 32'd0;", text)
+    model = cm.atan_table(64)
+    i = np.arange(64, dtype=np.float64)
+    exact = np.arctan(2.0 ** -i) / (2 * np.pi) * TURN
+    assert model == [int(v) for v in np.floor(exact + 0.5)]
+    assert np.all(np.abs(exact - np.floor(exact) - 0.5) > 1e-3), "a table entry is near a tie"
+    assert [model[k] for k in range(31)] == [rtl[k] for k in range(31)]
+    assert all(v == 0 for v in model[31:])
+    assert model[0] == 1 << 29
+
+
+@pytest.mark.parametrize("w,it", [(78, 30), (24, 16)])
+def test_model_scalar_equals_array(w: int, it: int) -> None:
+    rng = random.Random(31)
+    for mode in (cm.ROTATE, cm.VECTOR):
+        items = ops(rng, w, 400, mode)
+        xs = np.array([x for _, x, _, _ in items], dtype=object)
+        ys = np.array([y for _, _, y, _ in items], dtype=object)
+        zs = np.array([z for *_, z in items], dtype=object)
+        ax, ay, az = cm.cordic_array(mode, xs, ys, zs, w, it)
+        for k, op in enumerate(items):
+            assert (int(ax[k]), int(ay[k]), int(az[k])) == cm.cordic(*op, w, it)
+
+
+def test_model_input_range() -> None:
+    with pytest.raises(ValueError):
+        cm.cordic(cm.ROTATE, 1 << 21, 0, 0, 24, 16)
+    cm.cordic(cm.ROTATE, (1 << 21) - 1, -(1 << 21), 0, 24, 16)
+
+
+@pytest.mark.parametrize("w,it", [(78, 30), (24, 16)])
+def test_model_vs_float(w: int, it: int) -> None:
+    """Model against float64 rotation / atan2 / |v|; error bounds from the algorithm.
+
+    Angle error: residual <= atan(2^-(ITER-1)) plus the table rounding (ITER/2 LSB).
+    Floor shifts: each micro-rotation loses < 1 LSB per component, amplified by at most K:
+    |vector error| <= sqrt(2) K ITER LSB. The float64 reference itself is good to a few
+    ulp of K |v| (that matters at W = 78), added as ``fl``.
+    """
+    rng = random.Random(32)
+    k = cm.gain(it)
+    ang_bound = math.atan(2.0 ** (1 - it)) + it / 2 * RAD_PER_LSB
+    floor_bound = math.sqrt(2) * k * it
+    worst_rot = worst_vec_ang = worst_mag = 0.0
+    worst_rel_ang = 0.0
+    for mode in (cm.ROTATE, cm.VECTOR):
+        items = ops(rng, w, 6000, mode)
+        xs = np.array([x for _, x, _, _ in items], dtype=object)
+        ys = np.array([y for _, _, y, _ in items], dtype=object)
+        zs = np.array([z for *_, z in items], dtype=object)
+        ax, ay, az = cm.cordic_array(mode, xs, ys, zs, w, it)
+        for j, (_, x, y, z) in enumerate(items):
+            r = math.hypot(x, y)
+            fl = 8 * 2.0 ** -52 * k * r
+            if mode == cm.ROTATE:
+                c = complex(x, y) * k * complex(math.cos(z * RAD_PER_LSB),
+                                                math.sin(z * RAD_PER_LSB))
+                err = abs(complex(int(ax[j]), int(ay[j])) - c)
+                bound = k * r * ang_bound + floor_bound + fl
+                assert err <= bound, f"rotate {(x, y, z)}: error {err} > {bound}"
+                worst_rot = max(worst_rot, err / (bound or 1.0))
+            elif r > 0:
+                ref = math.atan2(y, x) % (2 * math.pi) / RAD_PER_LSB
+                dz = (int(az[j]) - ref + TURN / 2) % TURN - TURN / 2
+                ang_err = abs(dz) * RAD_PER_LSB
+                bound = ang_bound + floor_bound / (k * r)
+                assert ang_err <= bound, f"vector {(x, y)}: angle error {ang_err} > {bound}"
+                mag_err = abs(int(ax[j]) - k * r)
+                mbound = k * r * (1 - math.cos(ang_bound)) + floor_bound + fl
+                assert mag_err <= mbound, f"vector {(x, y)}: |v| error {mag_err} > {mbound}"
+                worst_vec_ang = max(worst_vec_ang, ang_err / bound)
+                worst_mag = max(worst_mag, mag_err / mbound)
+                if r > 2 ** (w - 6):
+                    worst_rel_ang = max(worst_rel_ang, abs(dz))
+    print(f"\nW={w} ITER={it}: worst error / bound: rotation {worst_rot:.3f}, "
+          f"atan2 {worst_vec_ang:.3f}, magnitude {worst_mag:.3f}; atan2 worst for "
+          f"|v| > 2^{w - 6}: {worst_rel_ang:.2f} LSB = {worst_rel_ang * ARCSEC_PER_LSB:.5f}\"")
