@@ -34,11 +34,11 @@
 //
 // Timing
 //   s_axis_tready is high only when the core is idle (nothing in flight and the previous
-//   result taken). The input is registered at the accepting edge; the next edge does the
-//   pre-rotation; the next ITER edges the micro-rotations. m_axis_tvalid rises ITER + 2 clocks
-//   after the accepting edge and holds (with m_axis_x/y/z stable) until m_axis_tready.
-//   The core is idle again the clock after the result is taken: one operation every
-//   ITER + 3 clocks at best.
+//   result taken). The input is registered at the accepting edge t; edge t + 1 does the
+//   pre-rotation; edges t + 2 .. t + ITER + 1 the micro-rotations. m_axis_tvalid is high from
+//   edge t + ITER + 1 and holds (with m_axis_x/y/z stable) until m_axis_tready; the result
+//   can be taken at edge t + ITER + 2 at the earliest: latency ITER + 2 clocks. The core is
+//   idle again the clock after the result is taken: one operation every ITER + 3 clocks.
 //
 // Parameters
 //   W     width of x and y (signed)

@@ -18,7 +18,8 @@
 //
 // Pipeline: 2 stages, full throughput (one count per clock).
 //   stage 1 registers the product count * M, stage 2 adds 2^(SH-1), shifts and registers theta.
-//   A count accepted at a rising edge appears on m_axis_angle 2 edges later (if not stalled).
+//   A count accepted at rising edge t is on m_axis_angle (m_axis_tvalid high) from edge t + 1
+//   and can be taken at edge t + 2 at the earliest: latency 2 clocks.
 //   Backpressure: a stage advances when it is empty or the stage after it advances, so
 //   s_axis_tready = !v1 || !v2 || m_axis_tready (combinational from m_axis_tready);
 //   m_axis_tvalid never depends on m_axis_tready; data is held while valid && !ready.

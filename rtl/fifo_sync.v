@@ -7,8 +7,9 @@
 // clock (full throughput, level unchanged). clear (1-clock pulse) empties the FIFO and wins
 // over a push or pop in the same clock (that word is dropped). Storage is not reset.
 //
-// Latency: a word pushed at edge n is visible on m_axis at n (m_axis_tvalid from the next
-// clock, 1 clock). Throughput: one push and one pop per clock.
+// Latency 1 clock: a word pushed at rising edge n is on m_axis (tvalid, tdata) right after
+// edge n and can be popped at edge n+1. Throughput: one push and one pop per clock.
+// Storage: DEPTH x W memory with an asynchronous read (LUT RAM / registers).
 // Ports: clk, rst (synchronous, active high), clear
 //        s_axis_tvalid, s_axis_tready, s_axis_tdata[W-1:0]   write side
 //        m_axis_tvalid, m_axis_tready, m_axis_tdata[W-1:0]   read side

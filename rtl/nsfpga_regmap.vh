@@ -54,6 +54,7 @@ localparam integer BIT_STATUS_TIMEOUT = 2;
 localparam integer BIT_STATUS_ABORTED = 3;
 localparam integer BIT_STATUS_HEADING_VALID = 4;
 localparam integer BIT_STATUS_ACC_BUSY = 5;
+localparam integer BIT_STATUS_ACC_OVERFLOW = 6;
 localparam integer BIT_REC_0_FLAG_MOVED = 0;
 localparam integer BIT_REC_0_FLAG_ILLEGAL = 1;
 // 1 where the address is writable

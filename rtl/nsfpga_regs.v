@@ -66,6 +66,7 @@ module nsfpga_regs #(
     // accumulator and on-chip heading
     input  wire            acc_busy,
     input  wire            acc_heading_valid,
+    input  wire            acc_overflow,
     input  wire [XW-1:0]   acc_x,
     input  wire [XW-1:0]   acc_y,
     input  wire [PW:0]     acc_n,
@@ -155,6 +156,7 @@ module nsfpga_regs #(
         status[BIT_STATUS_ABORTED]       = seq_aborted;
         status[BIT_STATUS_HEADING_VALID] = acc_heading_valid;
         status[BIT_STATUS_ACC_BUSY]      = acc_busy;
+        status[BIT_STATUS_ACC_OVERFLOW]  = acc_overflow;
     end
 
     always @(posedge clk) begin

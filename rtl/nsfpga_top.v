@@ -51,13 +51,14 @@ module nsfpga_top #(
     wire          enc_moved;
     wire          enc_illegal;
     wire [15:0]   enc_illegal_count;
+    wire          enc_fwd, enc_bwd, enc_index;
 
     quad_decoder #(.CPR(CPR), .CW(CW), .ICW(16)) u_quad (
         .clk(clk), .rst(rst),
         .a(enc_a), .b(enc_b), .z(enc_z),
         .load(1'b0), .load_value({CW{1'b0}}),
-        .count(enc_count), .moved(enc_moved), .fwd(), .bwd(),
-        .illegal(enc_illegal), .illegal_count(enc_illegal_count), .index()
+        .count(enc_count), .moved(enc_moved), .fwd(enc_fwd), .bwd(enc_bwd),
+        .illegal(enc_illegal), .illegal_count(enc_illegal_count), .index(enc_index)
     );
 
     // ---------------------------------------------------------------- gyro ADC
@@ -94,6 +95,8 @@ module nsfpga_top #(
     wire [15:0]   pos_index, pos_flags;
     wire [CW-1:0] pos_count;
     wire          acc_clear, acc_finish;
+    wire [CW-1:0] seq_target;
+    wire          seq_in_position;
 
     sequencer #(.CPR(CPR), .CW(CW), .NW(NW), .PW(PW)) u_seq (
         .clk(clk), .rst(rst),
@@ -107,7 +110,8 @@ module nsfpga_top #(
         .integ_start(integ_start), .integ_n(integ_n),
         .pos_index(pos_index), .pos_count(pos_count), .pos_flags(pos_flags),
         .busy(seq_busy), .done(seq_done), .timeout_err(seq_timeout), .aborted(seq_aborted),
-        .acc_clear(acc_clear), .acc_finish(acc_finish)
+        .acc_clear(acc_clear), .acc_finish(acc_finish),
+        .target(seq_target), .in_position(seq_in_position)
     );
 
     // ---------------------------------------------------------------- window integrator
@@ -148,7 +152,7 @@ module nsfpga_top #(
     wire          ang_valid, ang_ready;
     wire [31:0]   ang_theta;
     wire [SW-1:0] ang_sum;
-    wire          acc_busy, acc_heading_valid;
+    wire          acc_busy, acc_heading_valid, acc_overflow;
     wire [XW-1:0] acc_x, acc_y;
     wire [PW:0]   acc_n;
     wire [31:0]   acc_heading;
@@ -167,7 +171,8 @@ module nsfpga_top #(
     // way through count_to_angle.
     reg [PW:0] rec_sent;
     reg        finish_pending;
-    wire       acc_finish_go = finish_pending && (acc_n == rec_sent) && !acc_busy;
+    wire       acc_finish_go = finish_pending && !acc_busy &&
+                               ((acc_n == rec_sent) || acc_overflow);
 
     always @(posedge clk) begin
         if (rst || acc_clear) begin
@@ -187,11 +192,11 @@ module nsfpga_top #(
         .s_axis_angle(ang_theta), .s_axis_sum(ang_sum),
         .acc_x(acc_x), .acc_y(acc_y), .acc_n(acc_n),
         .heading(acc_heading), .magnitude(acc_magnitude),
-        .heading_valid(acc_heading_valid), .busy(acc_busy)
+        .heading_valid(acc_heading_valid), .busy(acc_busy), .overflow(acc_overflow)
     );
 
     // ---------------------------------------------------------------- serial link
-    wire       rx_valid;
+    wire       rx_valid, rx_frame_err;
     wire [7:0] rx_data;
     wire       req_valid, req_ready;
     wire [7:0] req_seq, req_cmd, req_status, req_addr, req_count;
@@ -201,7 +206,7 @@ module nsfpga_top #(
 
     uart_rx #(.CLKS_PER_BIT(CLKS_PER_BIT)) u_urx (
         .clk(clk), .rst(rst), .rx(uart_rx),
-        .m_axis_tvalid(rx_valid), .m_axis_tdata(rx_data), .frame_err()
+        .m_axis_tvalid(rx_valid), .m_axis_tdata(rx_data), .frame_err(rx_frame_err)
     );
 
     frame_rx #(.TIMEOUT_CLKS(FRAME_TIMEOUT_CLKS)) u_frx (
@@ -243,10 +248,16 @@ module nsfpga_top #(
         .seq_aborted(seq_aborted), .pos_index(pos_index), .enc_count(enc_count),
         .enc_illegal_count(enc_illegal_count), .adc_last(adc_last),
         .rec_valid(rec_valid), .rec_data(rec_data), .rec_level(rec_level), .rec_pop(rec_pop),
-        .acc_busy(acc_busy), .acc_heading_valid(acc_heading_valid),
+        .acc_busy(acc_busy), .acc_heading_valid(acc_heading_valid), .acc_overflow(acc_overflow),
         .acc_x(acc_x), .acc_y(acc_y), .acc_n(acc_n),
         .acc_heading(acc_heading), .acc_magnitude(acc_magnitude)
     );
+
+    // Outputs of the blocks that this version of the core does not use yet.
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire unused = &{1'b0, enc_fwd, enc_bwd, enc_index, seq_target, seq_in_position,
+                    rx_frame_err};
+    /* verilator lint_on UNUSEDSIGNAL */
 
     assign led_busy  = seq_busy || acc_busy;
     assign led_done  = seq_done;

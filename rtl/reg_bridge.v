@@ -15,11 +15,13 @@
 // read); reg_wr and reg_rd are 1-clock pulses; reg_rdata is sampled in the clock after
 // reg_rd; reg_writable is a combinational answer about the current reg_addr.
 //
-// Latency: request accepted at edge n; reg_addr valid from n; the write pulse (if any) is
-// the clock after n+1; m_axis_tvalid with the first byte (5A) rises at n+2. A word read
-// takes 3 clocks (reg_rd, wait, capture), so with a consumer slower than 4 clocks per byte
-// (uart_tx) the reply has no gaps. One request at a time: s_axis_tready is high only when
-// idle (after the last reply byte left).
+// Latency (request accepted at rising edge n): reg_addr = ADDR from n; reg_writable is
+// judged at n+1; reg_wr is high from n+1 to n+2; m_axis_tvalid with the first byte (5A)
+// rises at n+2, and the first reg_rd of a READ is high from n+2 to n+3. A word read takes
+// 3 clocks (reg_rd, reg_rdata, capture), so a consumer taking a byte at most every 4
+// clocks (uart_tx: every 10 * CLKS_PER_BIT) gets the reply without gaps. One request at a
+// time: s_axis_tready is high only when idle (after the last reply byte was taken).
+// Formats: COUNT words (COUNT <= 63 so that LEN = 4 * COUNT fits; frame_rx allows 1..16).
 // Ports: clk, rst (synchronous, active high)
 //        s_axis_tvalid, s_axis_tready, s_axis_seq, s_axis_cmd, s_axis_status, s_axis_addr,
 //        s_axis_count [7:0], s_axis_wdata[31:0]      request in (from frame_rx)

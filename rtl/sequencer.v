@@ -136,8 +136,8 @@ module sequencer #(
     wire        last_pos = (idx_next >= {{(16-PW){1'b0}}, npos_l});
 
     always @(posedge clk) begin
-        quiet <= quiet_now;
         if (rst) begin
+            quiet       <= 17'd0;
             state       <= S_IDLE;
             step        <= 1'b0;
             integ_start <= 1'b0;
@@ -159,6 +159,7 @@ module sequencer #(
             move_cnt    <= 32'd0;
             acq_first   <= 1'b0;
         end else begin
+            quiet       <= quiet_now;
             integ_start <= 1'b0;
             acc_clear   <= 1'b0;
             acc_finish  <= 1'b0;

@@ -2,18 +2,21 @@
 // uart_rx: 8N1 UART receiver.
 //
 // The raw rx pin passes a two-flop synchroniser (sync_ff). In idle a low level starts a
-// byte; the start bit is checked again half a bit later (a shorter low pulse is ignored),
-// then the 8 data bits (LSB first) and the stop bit are sampled every CLKS_PER_BIT clocks
-// at the middle of each bit. After the middle of the stop bit the receiver is ready for the
-// next start edge, so back-to-back bytes and a sender up to a few percent slow or fast work
-// (the sampling point drifts 9.5 bit times * the rate error plus one clock of edge
-// uncertainty; +-2 % at CLKS_PER_BIT = 4 leaves > 0.2 bit of margin).
+// byte; the start bit is checked again HALF = (CLKS_PER_BIT - 1) / 2 clocks later (a low
+// pulse of up to HALF clocks is ignored), then the 8 data bits (LSB first) and the stop bit
+// are sampled every CLKS_PER_BIT clocks. The edge is seen 0..1 clock late, so the samples
+// sit on average HALF + 0.5 clocks into each bit: the middle for odd CLKS_PER_BIT, half a
+// clock early for even. After the middle of the stop bit the receiver is ready for the next
+// start edge, so back-to-back bytes work and a sender's rate error only accumulates over
+// one character. The tolerated rate error is min(HALF / (9 C), (C - HALF - 1) / (10 C)) for
+// C = CLKS_PER_BIT: 2.7 % at C = 4, 4.1 % at 8, 4.6 % at 13 (tested at +-2 %).
 //
 // A stop bit sampled 0 gives a frame_err pulse instead of m_axis_tvalid; the receiver then
 // waits for the line to return high before looking for the next start bit (a break gives a
 // single frame_err).
 //
-// Latency: m_axis_tvalid rises 2 (synchroniser) + about 9.5 bit times after the start edge.
+// Latency: m_axis_tvalid rises 2..3 clocks (synchroniser, edge) + HALF + 9 * CLKS_PER_BIT
+// clocks after the start edge on the pin, around the middle of the stop bit.
 // Throughput: one byte per 10 bit times. CLKS_PER_BIT >= 4.
 // Ports: clk, rst (synchronous, active high)
 //        rx              raw asynchronous serial input, idle high
@@ -33,7 +36,7 @@ module uart_rx #(
 );
     localparam CW = $clog2(CLKS_PER_BIT);
     localparam integer FULL_I = CLKS_PER_BIT - 1;           // clocks per bit - 1
-    localparam integer HALF_I = CLKS_PER_BIT / 2 - 1;       // start edge to mid start bit - 1
+    localparam integer HALF_I = (CLKS_PER_BIT - 1) / 2 - 1; // start edge to mid start bit - 1
     localparam [CW-1:0] FULL_LAST = FULL_I[CW-1:0];
     localparam [CW-1:0] HALF_LAST = HALF_I[CW-1:0];
 

@@ -91,6 +91,7 @@ BITS: tuple[Bit, ...] = (
     Bit("STATUS", "ABORTED", 3, "The last seek was aborted"),
     Bit("STATUS", "HEADING_VALID", 4, "HEADING and MAG hold the last seek's result"),
     Bit("STATUS", "ACC_BUSY", 5, "The accumulator is working"),
+    Bit("STATUS", "ACC_OVERFLOW", 6, "More records than the accumulator holds (2^PW)"),
     Bit("REC_0", "FLAG_MOVED", 0, "Record flag: the encoder changed during the window"),
     Bit("REC_0", "FLAG_ILLEGAL", 1, "Record flag: an illegal encoder transition at this position"),
 )

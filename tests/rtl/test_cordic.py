@@ -11,6 +11,7 @@ import math
 import os
 import random
 import re
+from itertools import pairwise
 
 import cocotb
 import numpy as np
@@ -193,7 +194,7 @@ async def latency_and_throughput(dut) -> None:
     items = ops(rng, w, 12, None)
     accepted, out = await bench(dut, items, rng, 1.0, 1.0, w)
     assert [c for c, *_ in out] == [a + it + 2 for a in accepted]
-    assert all(b - a == it + 3 for a, b in zip(accepted, accepted[1:]))
+    assert all(b - a == it + 3 for a, b in pairwise(accepted))
     check(items, out, w, it)
 
 
@@ -280,7 +281,7 @@ def test_model_vs_float(w: int, it: int) -> None:
     ang_bound = math.atan(2.0 ** (1 - it)) + it / 2 * RAD_PER_LSB
     floor_bound = math.sqrt(2) * k * it
     worst_rot = worst_vec_ang = worst_mag = 0.0
-    worst_rel_ang = 0.0
+    worst_rel_ang = worst_rot_rel = 0.0
     for mode in (cm.ROTATE, cm.VECTOR):
         items = ops(rng, w, 6000, mode)
         xs = np.array([x for _, x, _, _ in items], dtype=object)
@@ -297,6 +298,8 @@ def test_model_vs_float(w: int, it: int) -> None:
                 bound = k * r * ang_bound + floor_bound + fl
                 assert err <= bound, f"rotate {(x, y, z)}: error {err} > {bound}"
                 worst_rot = max(worst_rot, err / (bound or 1.0))
+                if r > 2 ** (w - 6):
+                    worst_rot_rel = max(worst_rot_rel, err / (k * r))
             elif r > 0:
                 ref = math.atan2(y, x) % (2 * math.pi) / RAD_PER_LSB
                 dz = (int(az[j]) - ref + TURN / 2) % TURN - TURN / 2
@@ -311,5 +314,6 @@ def test_model_vs_float(w: int, it: int) -> None:
                 if r > 2 ** (w - 6):
                     worst_rel_ang = max(worst_rel_ang, abs(dz))
     print(f"\nW={w} ITER={it}: worst error / bound: rotation {worst_rot:.3f}, "
-          f"atan2 {worst_vec_ang:.3f}, magnitude {worst_mag:.3f}; atan2 worst for "
-          f"|v| > 2^{w - 6}: {worst_rel_ang:.2f} LSB = {worst_rel_ang * ARCSEC_PER_LSB:.5f}\"")
+          f"atan2 {worst_vec_ang:.3f}, magnitude {worst_mag:.3f}; for |v| > 2^{w - 6}: "
+          f"rotation |error| / K|v| {worst_rot_rel:.2e}, atan2 {worst_rel_ang:.2f} LSB "
+          f"= {worst_rel_ang * ARCSEC_PER_LSB:.5f}\"")

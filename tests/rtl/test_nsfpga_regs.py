@@ -35,7 +35,7 @@ async def reset(dut) -> None:
     for name in ("reg_wr", "reg_rd", "reg_addr", "reg_wdata", "seq_busy", "seq_done",
                  "seq_timeout", "seq_aborted", "pos_index", "enc_count", "enc_illegal_count",
                  "adc_last", "rec_valid", "rec_data", "rec_level", "acc_busy",
-                 "acc_heading_valid", "acc_x", "acc_y", "acc_n", "acc_heading",
+                 "acc_heading_valid", "acc_overflow", "acc_x", "acc_y", "acc_n", "acc_heading",
                  "acc_magnitude"):
         getattr(dut, name).value = 0
     dut.rst.value = 1
@@ -129,7 +129,7 @@ async def status_bits(dut):
     await reset(dut)
     names = {"seq_busy": "BUSY", "seq_done": "DONE", "seq_timeout": "TIMEOUT",
              "seq_aborted": "ABORTED", "acc_heading_valid": "HEADING_VALID",
-             "acc_busy": "ACC_BUSY"}
+             "acc_busy": "ACC_BUSY", "acc_overflow": "ACC_OVERFLOW"}
     for sig, bitname in names.items():
         getattr(dut, sig).value = 1
         assert await read(dut, A["STATUS"]) == regmap.bit("STATUS", bitname)

@@ -93,7 +93,7 @@ def expected(req: dict, regs: RegFile) -> tuple[bytes, list[int], list[tuple[int
 
 async def run(dut, n_req: int, mode: str, rng: random.Random) -> dict:
     """Requests at random times; the consumer in ``mode``: 'fast' (always ready), 'random',
-    or 'uart' (ready when idle, then busy 4 clocks after each byte)."""
+    or 'uart' (ready when idle, busy 3 clocks after each byte)."""
     n = nregs()
     cocotb.start_soon(Clock(dut.clk, 10, unit="ns").start())
     for name in ("s_axis_tvalid", "s_axis_seq", "s_axis_cmd", "s_axis_status", "s_axis_addr",
@@ -154,10 +154,10 @@ async def run(dut, n_req: int, mode: str, rng: random.Random) -> dict:
             if ready:
                 if active["out"] and mode == "uart":
                     gap = cycle - active["last_beat"]
-                    assert gap == 5, f"gap of {gap} clocks inside a reply"
+                    assert gap == 4, f"gap of {gap} clocks inside a reply"
                 active["out"].append(data)
                 active["last_beat"] = cycle
-                busy = 4
+                busy = 3
                 last_valid_data = None
             else:
                 last_valid_data = data
@@ -208,7 +208,7 @@ async def random_consumer(dut) -> None:
 
 @cocotb.test()
 async def uart_consumer(dut) -> None:
-    """A consumer like uart_tx (busy after each byte): replies come without gaps."""
+    """A consumer like uart_tx (a byte every 4 clocks at most): replies without gaps."""
     stats = await run(dut, 80, "uart", random.Random(33))
     assert stats["sts"][0] >= 20 and stats["sts"][4] >= 5, stats
 

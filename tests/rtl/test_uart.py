@@ -98,13 +98,22 @@ async def drive_line(dut, levels: list[int], bit_ps: float, t0: float) -> float:
     return t
 
 
+def rate_tolerance(clks: int) -> float:
+    """The rate error uart_rx's header promises: min(HALF / 9C, (C - HALF - 1) / 10C)."""
+    half = (clks - 1) // 2
+    return min(half / (9 * clks), (clks - half - 1) / (10 * clks))
+
+
 @cocotb.test()
 async def rx_random_bytes(dut) -> None:
-    """Random bytes, gaps of 0..3 bit times, at the nominal rate and at +-2 %."""
+    """Random bytes, gaps of 0..3 bit times, at the nominal rate, at +-2 % and just inside
+    the documented tolerance."""
     clks = clks_per_bit()
     rng = random.Random(100 + clks)
     log = await start_rx(dut)
-    for err in (0.0, 0.02, -0.02):
+    near = rate_tolerance(clks) - 0.003
+    assert near >= 0.02
+    for err in (0.0, 0.02, -0.02, near, -near):
         bit_ps = clks * CLK_PS * (1 + err)
         sent, starts = [], []
         t = get_sim_time("ps") + rng.uniform(0, CLK_PS)
@@ -120,9 +129,9 @@ async def rx_random_bytes(dut) -> None:
         assert [b for _, b in got] == sent, f"err {err:+.0%}"
         assert not log["errors"], f"frame errors at err {err:+.0%}"
         for (t_valid, _), t_start in zip(got, starts, strict=True):
-            # the byte comes out after the middle of its stop bit, before the stop bit ends
-            # (plus the synchroniser and one clock of edge uncertainty)
-            lo = t_start + 9.5 * bit_ps - CLK_PS
+            # the byte comes out while its stop bit is on the synchronised line (plus up to
+            # one clock of edge uncertainty and half a clock to the sampling falling edge)
+            lo = t_start + 9 * bit_ps + SYNC_STAGES * CLK_PS
             hi = t_start + 10 * bit_ps + (SYNC_STAGES + 2) * CLK_PS
             assert lo <= t_valid <= hi, f"byte at {t_valid} ps, window {lo:.0f}..{hi:.0f}"
 
@@ -156,10 +165,10 @@ async def rx_frame_error_and_break(dut) -> None:
 
 @cocotb.test()
 async def rx_ignores_short_glitch(dut) -> None:
-    """A low pulse shorter than half a bit starts nothing."""
+    """A low pulse of up to (CLKS_PER_BIT - 1) / 2 clocks starts nothing."""
     clks = clks_per_bit()
     log = await start_rx(dut)
-    for width in range(1, clks // 2 + 1):
+    for width in range(1, (clks - 1) // 2 + 1):
         await FallingEdge(dut.clk)
         dut.rx.value = 0
         await ClockCycles(dut.clk, width)

@@ -278,7 +278,10 @@ async def full_scale_largest_n(dut) -> None:
         assert got_all[2].sum == nmax * w.ymax
         return
     await reset(dut)
-    for y in (w.ymin, w.ymax):
+    # y = ymin is the worst case of both sums; Icarus takes ~25 s per 2^20 clocks, so
+    # the positive side at the largest N runs on Verilator only.
+    extremes = (w.ymin, w.ymax) if cocotb.SIM_NAME.lower().startswith("verilator") else (w.ymin,)
+    for y in extremes:
         await FallingEdge(dut.clk)
         dut.start.value, dut.n_samples.value, dut.tag_in.value = 1, nmax, 0
         dut.m_axis_tready.value = 0

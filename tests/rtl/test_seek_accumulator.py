@@ -1,0 +1,496 @@
+"""seek_accumulator against nsfpga.model.accumulator (bit exact), and the model's heading
+against a float64 atan2 of the same sums.
+
+The bench drives the inputs at falling edges and samples at ReadOnly right after, so a
+handshake (or a clear/finish pulse) seen at falling edge f acts at rising edge f + 1.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import random
+from itertools import pairwise
+
+import cocotb
+import numpy as np
+import pytest
+from cocotb.clock import Clock
+from cocotb.triggers import FallingEdge, ReadOnly
+
+from hdl_runner import rtl_sources, run_block
+from nsfpga.model import accumulator as acm
+from nsfpga.model import angle as am
+from nsfpga.model import cordic as cm
+
+PARAM_SETS = [{}, {"SW": 20, "G": 8, "PW": 3, "ITER": 16}]
+TURN = 1 << 32
+CPR = 460800
+ARCSEC_PER_LSB = 360.0 * 3600.0 / TURN
+RAD_PER_LSB = 2.0 * math.pi / TURN
+
+Record = tuple[int, int]  # angle, window sum
+
+
+def params() -> dict[str, int]:
+    p = json.loads(os.environ.get("NSFPGA_PARAMS", "{}"))
+    return {"sw": p.get("SW", 44), "g": p.get("G", 16), "pw": p.get("PW", 12),
+            "iters": p.get("ITER", 30)}
+
+
+def seek(rng: random.Random, n: int, sw: int, amp: float | None = None,
+         bias: float | None = None, psi: float | None = None,
+         from_counts: bool | None = None) -> list[Record]:
+    """One seek of n records: y = B + A cos(theta - psi) + noise, summed into S (s(SW)).
+
+    Angles from evenly spaced encoder counts (with jitter) through the angle model, or
+    random u32. Unset amplitude, bias and heading are drawn at random (log-uniform
+    amplitude from 1 to full scale, headings sometimes within a few LSB of 0 / 360 deg).
+    """
+    fs = (1 << (sw - 1)) - 1
+    if amp is None:
+        amp = 2.0 ** rng.uniform(0, sw - 2)
+    if bias is None:
+        bias = rng.uniform(-1, 1) * (fs - amp) * rng.choice((0.0, 1e-4, 0.01, 1.0))
+    if psi is None:
+        kind = rng.random()
+        if kind < 0.15:
+            psi = rng.uniform(-50, 50) * RAD_PER_LSB
+        elif kind < 0.25:
+            psi = 2 * math.pi - rng.uniform(0, 50) * RAD_PER_LSB
+        else:
+            psi = rng.uniform(0, 2 * math.pi)
+    if from_counts is None:
+        from_counts = rng.random() < 0.6
+    if from_counts:
+        c0 = rng.randrange(CPR)
+        counts = [(math.floor(c0 + i * CPR / n + 0.5) + rng.randrange(-2, 3)) % CPR
+                  for i in range(n)]
+        angles = [am.count_to_angle(c, CPR) for c in counts]
+    else:
+        angles = [rng.randrange(TURN) for _ in range(n)]
+    recs = []
+    for a in angles:
+        t = a * RAD_PER_LSB
+        s = round(bias + amp * math.cos(t - psi) + rng.gauss(0, 1 + amp * 1e-4))
+        recs.append((a, max(-fs - 1, min(fs, s))))
+    return recs
+
+
+class Bench:
+    """Drives the accumulator one clock at a time."""
+
+    def __init__(self, dut, sw: int) -> None:
+        self.dut = dut
+        self.mask = (1 << sw) - 1
+        self.cycle = 0
+
+    async def reset(self) -> None:
+        dut = self.dut
+        Clock(dut.clk, 10, unit="ns").start(start_high=False)
+        dut.rst.value = 1
+        for sig in (dut.clear, dut.finish, dut.s_axis_tvalid, dut.s_axis_angle,
+                    dut.s_axis_sum):
+            sig.value = 0
+        for _ in range(3):
+            await FallingEdge(dut.clk)
+        dut.rst.value = 0
+
+    async def step(self, rec: Record | None = None, clear: int = 0,
+                   finish: int = 0) -> tuple[int, int, int]:
+        """One clock: drive, then return (tready, busy, heading_valid) at ReadOnly."""
+        dut = self.dut
+        await FallingEdge(dut.clk)
+        dut.s_axis_tvalid.value = int(rec is not None)
+        if rec is not None:
+            dut.s_axis_angle.value = rec[0]
+            dut.s_axis_sum.value = rec[1] & self.mask
+        dut.clear.value = clear
+        dut.finish.value = finish
+        await ReadOnly()
+        self.cycle += 1
+        return (int(dut.s_axis_tready.value), int(dut.busy.value),
+                int(dut.heading_valid.value))
+
+    def state(self) -> dict[str, int]:
+        """The outputs, read in the ReadOnly phase of the last step."""
+        dut = self.dut
+        return {"acc_x": dut.acc_x.value.to_signed(), "acc_y": dut.acc_y.value.to_signed(),
+                "n": int(dut.acc_n.value), "heading": int(dut.heading.value),
+                "magnitude": int(dut.magnitude.value), "overflow": int(dut.overflow.value),
+                "heading_valid": int(dut.heading_valid.value), "busy": int(dut.busy.value)}
+
+    async def send(self, recs: list[Record], rng: random.Random, p_valid: float = 1.0,
+                   finish_after_last: bool = False) -> list[int]:
+        """Stream records (valid held until taken); return the cycles they were taken.
+
+        finish_after_last pulses finish in the clock right after the last record was taken
+        (its rotation is then still in flight).
+        """
+        taken: list[int] = []
+        pending = list(recs)
+        cur: Record | None = None
+        idle = 0
+        while pending or cur is not None:
+            if cur is None and rng.random() < p_valid:
+                cur = pending.pop(0)
+            ready, _, _ = await self.step(cur)
+            idle += 1
+            if cur is not None and ready:
+                taken.append(self.cycle)
+                cur = None
+                idle = 0
+            assert idle < 300, "no record taken for 300 clocks"
+        if finish_after_last:
+            await self.step(finish=1)
+        return taken
+
+    async def wait_idle(self, limit: int = 200) -> int:
+        """Clock until busy is low; return the clocks waited."""
+        for k in range(limit):
+            _, busy, _ = await self.step()
+            if not busy:
+                return k
+        raise AssertionError("accumulator stays busy")
+
+    async def finish(self, limit: int = 200) -> int:
+        """Pulse finish, clock until heading_valid; return the clocks after the pulse."""
+        await self.step(finish=1)
+        for k in range(1, limit):
+            ready, _, hv = await self.step()
+            if hv:
+                return k
+            assert not ready, "s_axis_tready high while a finish is pending"
+        raise AssertionError("heading_valid never rose")
+
+
+def check_sums(got: dict[str, int], exp: dict) -> None:
+    for k in ("acc_x", "acc_y", "n"):
+        assert got[k] == exp[k], f"{k}: got {got[k]}, model {exp[k]}"
+
+
+def check_result(got: dict[str, int], exp: dict) -> None:
+    check_sums(got, exp)
+    assert got["heading_valid"] == 1
+    for k in ("heading", "magnitude"):
+        assert got[k] == exp[k], f"{k}: got {got[k]}, model {exp[k]}"
+    assert got["overflow"] == int(exp["overflow"])
+
+
+def seek_plan(rng: random.Random, sw: int, cap: int) -> list[list[Record]]:
+    """Random seeks plus the extremes: tiny amplitude, full-scale sums of both signs,
+    headings right at 0 / 360 deg, the largest seek in the cocotb run."""
+    fs = (1 << (sw - 1)) - 1
+    sizes = [4, 5, 7, rng.randrange(8, 40), rng.randrange(40, 150), 300]
+    plan = [seek(rng, min(n, cap), sw) for n in sizes]
+    n = min(8, cap)
+    plan.append(seek(rng, n, sw, amp=1.0, bias=0.0))
+    plan.append(seek(rng, n, sw, amp=fs / 2, bias=fs / 2 - 1))
+    plan.append(seek(rng, n, sw, amp=float(fs), bias=0.0, psi=0.0))
+    plan.append(seek(rng, n, sw, amp=1e3, bias=0.0, psi=2 * math.pi - RAD_PER_LSB))
+    plan.append([(rng.randrange(TURN), fs) for _ in range(n)])
+    plan.append([(rng.randrange(TURN), -fs - 1) for _ in range(n)])
+    return plan
+
+
+@cocotb.test()
+async def random_seeks(dut) -> None:
+    """Seeks of 4 to a few hundred records, random amplitude/bias/heading, bit exact."""
+    p = params()
+    rng = random.Random(41)
+    b = Bench(dut, p["sw"])
+    await b.reset()
+    for k, recs in enumerate(seek_plan(rng, p["sw"], 1 << p["pw"])):
+        exp = acm.accumulate([a for a, _ in recs], [s for _, s in recs], **p)
+        await b.step(clear=1)
+        late = k % 2 == 0
+        await b.send(recs, rng, p_valid=rng.choice((1.0, 0.6, 0.2)),
+                     finish_after_last=not late)
+        if late:
+            await b.wait_idle()
+            check_sums(b.state(), exp)
+            await b.finish()
+        else:
+            for _ in range(200):
+                _, _, hv = await b.step()
+                if hv:
+                    break
+        check_result(b.state(), exp)
+        for _ in range(3):  # heading_valid is a level
+            _, busy, hv = await b.step()
+            assert hv == 1 and busy == 0
+        check_result(b.state(), exp)
+
+
+@cocotb.test()
+async def timing(dut) -> None:
+    """One record per ITER + 3 clocks; sums ITER + 2 clocks after the take; heading
+    ITER + 3 clocks after finish; busy and tready follow."""
+    p = params()
+    it = p["iters"]
+    rng = random.Random(42)
+    b = Bench(dut, p["sw"])
+    await b.reset()
+    recs = seek(rng, min(6, 1 << p["pw"]), p["sw"])
+    taken = await b.send(recs, rng, p_valid=1.0)
+    assert all(t2 - t1 == it + 3 for t1, t2 in pairwise(taken))
+    # the last record: n increments in the state seen ITER + 3 steps after its take
+    while b.state()["n"] != len(recs):
+        _, busy, _ = await b.step()
+        assert busy or b.state()["n"] == len(recs)
+    assert b.cycle - taken[-1] == it + 3
+    assert b.state()["busy"] == 0
+    # finish acts at the edge after its step; the heading is registered ITER + 3 edges
+    # later and seen one step after that
+    assert await b.finish() == it + 4
+    exp = acm.accumulate([a for a, _ in recs], [s for _, s in recs], **p)
+    check_result(b.state(), exp)
+
+
+@cocotb.test()
+async def clear_protocol(dut) -> None:
+    """clear discards work in flight, keeps a record taken with it, beats finish."""
+    p = params()
+    rng = random.Random(43)
+    b = Bench(dut, p["sw"])
+    await b.reset()
+    recs = seek(rng, 3, p["sw"])
+    await b.send(recs[:2], rng)
+    await b.wait_idle()
+    assert b.state()["n"] == 2
+    # clear while a rotation is in flight: that record is lost, the sums stay zero
+    await b.send(recs[2:3], rng)
+    for _ in range(5):
+        await b.step()
+    ready, busy, _ = await b.step(clear=1)
+    assert busy == 1 and ready == 0
+    await b.wait_idle()
+    st = b.state()
+    assert (st["n"], st["acc_x"], st["acc_y"], st["heading_valid"]) == (0, 0, 0, 0)
+    # a record taken at the same edge as clear belongs to the new seek
+    await b.send(recs[:1], rng)
+    await b.step(clear=1)  # record 0 was taken at the previous edge: it is discarded
+    await b.wait_idle()
+    assert b.state()["n"] == 0
+    ready, _, _ = await b.step(rec=recs[1], clear=1)
+    assert ready == 1
+    await b.wait_idle()
+    exp = acm.accumulate([recs[1][0]], [recs[1][1]], **p)
+    check_sums(b.state(), exp)
+    # clear during the vectoring: no heading, sums zero
+    await b.step(finish=1)
+    for _ in range(4):
+        await b.step()
+    await b.step(clear=1)
+    await b.wait_idle()
+    for _ in range(p["iters"] + 5):
+        _, busy, hv = await b.step()
+        assert hv == 0 and busy == 0
+    assert b.state()["n"] == 0
+    # finish and clear in the same clock: clear wins, nothing starts
+    await b.send(recs, rng)
+    await b.wait_idle()
+    await b.step(clear=1, finish=1)
+    for _ in range(p["iters"] + 5):
+        ready, busy, hv = await b.step()
+        assert (ready, busy, hv) == (1, 0, 0)
+    st = b.state()
+    assert (st["n"], st["acc_x"], st["acc_y"]) == (0, 0, 0)
+
+
+@cocotb.test()
+async def finish_protocol(dut) -> None:
+    """finish waits for the rotation in flight, holds records off, clears heading_valid;
+    records after it add on top; a finish with no record vectors (0, 0)."""
+    p = params()
+    rng = random.Random(44)
+    b = Bench(dut, p["sw"])
+    await b.reset()
+    n1 = min(4, (1 << p["pw"]) // 2)
+    first, second = seek(rng, n1, p["sw"]), seek(rng, n1, p["sw"])
+    await b.send(first, rng, finish_after_last=True)
+    # the finish went in while the last rotation was in flight; records are held off
+    waited = 0
+    while True:
+        ready, busy, hv = await b.step(rec=second[0])
+        waited += 1
+        if hv:
+            assert ready == 1  # idle again: the held record is taken at this edge
+            break
+        assert ready == 0 and busy == 1 and waited < 200
+    exp1 = acm.accumulate([a for a, _ in first], [s for _, s in first], **p)
+    check_result(b.state(), exp1)
+    # the rest follows; heading_valid stays until the next finish clears it
+    taken = await b.send(second[1:], rng, p_valid=0.5)
+    assert len(taken) == len(second) - 1
+    await b.wait_idle()
+    st = b.state()
+    assert st["heading_valid"] == 1 and st["heading"] == exp1["heading"]
+    both = first + second
+    exp2 = acm.accumulate([a for a, _ in both], [s for _, s in both], **p)
+    check_sums(st, exp2)
+    _, _, hv = await b.step(finish=1)
+    assert hv == 1  # cleared at the edge after the pulse
+    _, busy, hv = await b.step()
+    assert hv == 0 and busy == 1
+    for _ in range(200):
+        _, _, hv = await b.step()
+        if hv:
+            break
+    check_result(b.state(), exp2)
+    # empty seek
+    await b.step(clear=1)
+    await b.finish()
+    check_result(b.state(), acm.accumulate([], [], **p))
+    assert b.state()["magnitude"] == 0
+
+
+@cocotb.test()
+async def overflow(dut) -> None:
+    """More than 2^PW records: the extra ones are dropped and flag overflow (small PW)."""
+    p = params()
+    if p["pw"] > 4:
+        return
+    rng = random.Random(45)
+    b = Bench(dut, p["sw"])
+    await b.reset()
+    recs = seek(rng, (1 << p["pw"]) + 3, p["sw"])
+    await b.send(recs, rng, p_valid=0.7)
+    await b.wait_idle()
+    assert b.state()["overflow"] == 1 and b.state()["n"] == 1 << p["pw"]
+    await b.finish()
+    exp = acm.accumulate([a for a, _ in recs], [s for _, s in recs], **p)
+    assert exp["overflow"] and exp["n"] == 1 << p["pw"]
+    check_result(b.state(), exp)
+    await b.step(clear=1)
+    await b.step()
+    assert b.state()["overflow"] == 0 and b.state()["n"] == 0
+
+
+@pytest.mark.parametrize("p", PARAM_SETS, ids=lambda p: "-".join(f"{k}{v}" for k, v in p.items())
+                         or "default")
+def test_seek_accumulator(sim: str, p: dict) -> None:
+    run_block(sim, "seek_accumulator", rtl_sources("seek_accumulator", "cordic"),
+              test_module="test_seek_accumulator", parameters=p)
+
+
+def float_heading(recs: list[Record]) -> tuple[float, float]:
+    """atan2 of sum S sin theta, sum S cos theta (turn LSB) and |sum S e^(j theta)|.
+
+    The products and sums use np.longdouble (extended precision on x86), so that the
+    reference stays exact to far below the CORDIC's error even at full-scale bias.
+    """
+    a = np.array([r[0] for r in recs], dtype=np.longdouble) * (2 * np.pi / TURN)
+    s = np.array([r[1] for r in recs], dtype=np.longdouble)
+    x, y = np.sum(s * np.cos(a)), np.sum(s * np.sin(a))
+    return float(np.arctan2(y, x)) % (2 * math.pi) / RAD_PER_LSB, float(np.hypot(x, y))
+
+
+def heading_error(recs: list[Record], p: dict[str, int]) -> tuple[float, dict, float]:
+    res = acm.accumulate([a for a, _ in recs], [s for _, s in recs], **p)
+    ref, mag = float_heading(recs)
+    err = abs((res["heading"] - ref + TURN / 2) % TURN - TURN / 2) * ARCSEC_PER_LSB
+    return err, res, mag
+
+
+def error_bound(recs: list[Record], p: dict[str, int], mag: float) -> float:
+    """Worst-case heading error (arcsec) from the CORDIC's error terms.
+
+    Rotation k: the angle is off by at most atan(2^-(ITER-1)) + ITER/2 LSB (residual and
+    table rounding) and the floor shifts add at most sqrt(2) K ITER LSB, so the sum vector
+    is off by E <= sum_k (K 2^G |S_k| dang + sqrt(2) K ITER); the vectoring adds dang and
+    sqrt(2) K ITER / (K |V|). The heading is off by at most asin(E / (K 2^G |V|)) + those.
+    """
+    it, g = p["iters"], p["g"]
+    k = cm.gain(it)
+    dang = math.atan(2.0 ** (1 - it)) + it / 2 * RAD_PER_LSB
+    floor = math.sqrt(2) * k * it
+    e = sum(k * (1 << g) * abs(s) * dang + floor for _, s in recs)
+    v = k * (1 << g) * mag
+    if e >= v:
+        return 180 * 3600.0
+    vec = dang + floor / (k * (v - e))
+    return (math.asin(e / v) + vec) / RAD_PER_LSB * ARCSEC_PER_LSB
+
+
+def test_model_heading_vs_float() -> None:
+    """2000 random seeks, n from 4 to 4096: model heading within 1" of float64 atan2.
+
+    Domain where 1" holds (docs/fixed-point.md): sinusoid amplitude A >= 64 window-sum
+    LSB and |bias| <= 1000 A, up to full scale of SW.
+    """
+    p = params()
+    rng = random.Random(46)
+    sw = p["sw"]
+    worst = (0.0, None)
+    for _ in range(2000):
+        n = int(round(2 ** rng.uniform(2, 12)))
+        amp = 2.0 ** rng.uniform(6, sw - 2)
+        bias = rng.uniform(-1, 1) * min(1000 * amp, (1 << (sw - 1)) - 2 * amp)
+        recs = seek(rng, n, sw, amp=amp, bias=bias)
+        err, res, mag = heading_error(recs, p)
+        assert err <= error_bound(recs, p, mag)
+        if err > worst[0]:
+            worst = (err, (n, amp, bias))
+    print(f"\nworst heading error over 2000 seeks: {worst[0]:.4f}\" at (n, A, B) = {worst[1]}")
+    assert worst[0] < 1.0
+
+
+def test_model_heading_guaranteed_domain() -> None:
+    """For A >= 1024 LSB and |B| <= 50 A the worst-case bound itself is below 1"."""
+    p = params()
+    rng = random.Random(49)
+    worst = 0.0
+    for n in (4, 5, 7, 64, 4096):
+        for sign in (-1, 1):
+            recs = seek(rng, n, p["sw"], amp=1024.0, bias=sign * 50 * 1024.0,
+                        from_counts=True)
+            err, _, mag = heading_error(recs, p)
+            bound = error_bound(recs, p, mag)
+            assert err <= bound < 1.0, f"n {n}: error {err}\", bound {bound}\""
+            worst = max(worst, bound)
+    print(f"\nworst-case bound at A = 1024, |B| = 50 A: {worst:.3f}\"")
+
+
+def test_model_heading_error_bound_anywhere() -> None:
+    """Outside that domain (tiny amplitudes, full-scale bias) the error stays within the
+    worst-case bound of the error terms; the worst cases are printed."""
+    p = params()
+    rng = random.Random(47)
+    sw = p["sw"]
+    rows = []
+    for amp_bits, bias_frac in ((0, 0.0), (2, 0.0), (4, 0.0), (0, 1.0), (8, 1.0),
+                                (20, 1.0), (sw - 2, 0.0)):
+        worst = 0.0
+        for _ in range(40):
+            n = rng.choice((4, 5, 8, 64, 512))
+            amp = 2.0 ** amp_bits
+            bias = rng.uniform(-1, 1) * bias_frac * ((1 << (sw - 1)) - 2 * amp)
+            recs = seek(rng, n, sw, amp=amp, bias=bias)
+            err, _, mag = heading_error(recs, p)
+            assert err <= error_bound(recs, p, mag), f"A 2^{amp_bits}, n {n}: {err}\""
+            worst = max(worst, err)
+        rows.append(f"A=2^{amp_bits} |B|<={bias_frac}*FS: {worst:.3f}\"")
+    print("\nworst heading errors: " + "; ".join(rows))
+
+
+def test_model_matches_scalar_cordic() -> None:
+    """The accumulator model (array CORDIC) equals a record-by-record scalar CORDIC."""
+    rng = random.Random(48)
+    for p in ({"sw": 44, "g": 16, "pw": 12, "iters": 30},
+              {"sw": 20, "g": 8, "pw": 3, "iters": 16}):
+        xw, cwid = acm.widths(p["sw"], p["g"], p["pw"])
+        assert (xw, cwid) == (p["sw"] + p["g"] + 2 + p["pw"], p["sw"] + p["g"] + 4 + p["pw"])
+        for n in (1, 4, 8, 11):
+            recs = seek(rng, n, p["sw"])
+            res = acm.accumulate([a for a, _ in recs], [s for _, s in recs], **p)
+            x = y = 0
+            kept = recs[: 1 << p["pw"]]
+            for a, s in kept:
+                rx, ry, _ = cm.cordic(cm.ROTATE, s << p["g"], 0, a, cwid, p["iters"])
+                x, y = x + rx, y + ry
+            mag, _, head = cm.cordic(cm.VECTOR, x, y, 0, cwid, p["iters"])
+            assert res == {"acc_x": x, "acc_y": y, "n": len(kept), "heading": head,
+                           "magnitude": mag, "overflow": len(recs) > len(kept)}
+            assert -(1 << (xw - 1)) <= x < (1 << (xw - 1))
