@@ -15,6 +15,7 @@ import fcntl
 import hashlib
 import json
 import os
+import shutil
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
@@ -41,6 +42,9 @@ def _digest(sources: Sequence[Path], toplevel: str, parameters: Mapping[str, obj
         h.update(inc.read_bytes())
     h.update(json.dumps([toplevel, dict(parameters), dict(defines)], sort_keys=True,
                         default=str).encode())
+    # a different simulator install (say Debian's old Verilator) never reuses a build
+    h.update(str(shutil.which("verilator")).encode())
+    h.update(str(shutil.which("iverilog")).encode())
     return h.hexdigest()[:12]
 
 

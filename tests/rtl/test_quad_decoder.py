@@ -160,6 +160,24 @@ async def full_turns_fast(dut) -> None:
         assert seen[-1]["illegal_count"] == (1 << icw) - 1
 
 
+def test_model_definition() -> None:
+    """The model alone: N forward edges add N (mod CPR), the same backward take it away,
+    an illegal jump keeps the count, decode_pins is decode delayed by LATENCY."""
+    rng = random.Random(9)
+    for cpr in (1001, 460800, 4):
+        for _ in range(20):
+            c0, n = rng.randrange(cpr), rng.randrange(1, 3000)
+            a, b = qm.waveform([1] * n + [2] + [-1] * (n + 5))
+            d = qm.decode(a, b, cpr, c0, icw=2)
+            assert d.count[n] == (c0 + n) % cpr and d.count[n + 1] == d.count[n]
+            assert d.count[-1] == (c0 - 5) % cpr
+            assert d.illegal_count[-1] == 1 and sum(d.fwd) == n and sum(d.bwd) == n + 5
+            raw = qm.decode_pins(a, b, cpr, c0)
+            assert raw.count[qm.LATENCY:] == d.count[: len(d.count) - qm.LATENCY]
+    # the forward sequence is 00 -> 10 -> 11 -> 01 (A leads B)
+    assert [qm.ab_of_phase(p) for p in range(5)] == [(0, 0), (1, 0), (1, 1), (0, 1), (0, 0)]
+
+
 @pytest.mark.parametrize("params", [{}, {"CPR": 1001, "ICW": 4}], ids=["default", "cpr1001"])
 def test_quad_decoder(sim: str, params: dict) -> None:
     run_block(sim, "quad_decoder", rtl_sources("quad_decoder", "sync_ff"),

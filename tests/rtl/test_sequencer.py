@@ -70,6 +70,7 @@ class Plant:
     p_bounce: float = 0.0        # chance of a +-1 bounce after a step's motion
     p_illegal: float = 0.0       # chance of an enc_illegal pulse per clock
     p_disturb: float = 0.0       # chance per clock (integrator busy) of a +-1 jitter
+    p_ill_handover: float = 0.0  # chance of enc_illegal in the clock busy falls
     stuck_from: int | None = None   # from this position index on, ignore steps
     jitter_from: int | None = None  # from this position index on, never stand still
     busy_min: int = 3            # fake integrator: window length in clocks
@@ -108,6 +109,7 @@ class Bench:
         self.cfg: Cfg | None = None
         self.pending: dict[int, dict] = {}    # edge -> extra inputs (start, abort)
         self.edge = 0
+        self.hook = None                      # hook(bench, f, outputs) before each drive
 
     def set_cfg(self, cfg: Cfg) -> None:
         self.cfg = cfg
@@ -192,14 +194,18 @@ class Bench:
         if not rst:
             self.plant_step(f, o)
             busy = self.integrator_step(f, o)
+            if self.hook:
+                self.hook(self, f, o)
         else:
             busy = 0
         e = f + 1
         dlt = self.moves.pop(e, 0)
         self.count = (self.count + dlt) % self.cpr
+        ill = not rst and self.rng.random() < self.plant.p_illegal
+        if busy == 0 and self.trace.inp and self.trace.inp[-1]["integ_busy"]:
+            ill = ill or self.rng.random() < self.plant.p_ill_handover
         i = {"rst": rst, "start": 0, "abort": 0, "enc_count": self.count,
-             "enc_moved": int(dlt % self.cpr != 0),
-             "enc_illegal": int(not rst and self.rng.random() < self.plant.p_illegal),
+             "enc_moved": int(dlt % self.cpr != 0), "enc_illegal": int(ill),
              "integ_busy": busy}
         i["pending"] = sum(self.moves.values())      # net motion still to come after e
         i.update(self.pending.pop(e, {}))
@@ -228,7 +234,7 @@ class Bench:
         for _ in range(4):
             await self.clock()
 
-    async def seek(self, cfg: Cfg, max_clocks: int = 200000, extra: dict | None = None
+    async def seek(self, cfg: Cfg, max_clocks: int = 50000, extra: dict | None = None
                    ) -> int:
         """Start a seek at the next edge (plus `extra` inputs at given edge offsets) and run
         it to its end. Returns the start edge."""
@@ -457,6 +463,7 @@ async def seeks_with_backpressure_and_noise(dut) -> None:
         b.plant.p_bounce = 0.3
         b.plant.p_illegal = 0.004
         b.plant.p_disturb = 0.05
+        b.plant.p_ill_handover = 0.5
         cfg = setup(p, n)
         cfg.settle, cfg.stable, cfg.window = 3 + rep, 4 + 2 * rep, 10
         s = await b.seek(cfg, extra={57: {"start": 1}})
@@ -599,6 +606,43 @@ async def abort_paths(dut) -> None:
         s = await b.seek(cfg)
         res = check_seek(b.trace, s, cfg, cpr, (0, b.plant.kmax))
         assert res.kind == "done" and len(res.positions) == npos
+
+
+@cocotb.test()
+async def half_turn_boundary(dut) -> None:
+    """Arrival at d = (target - count) mod CPR exactly ceil(CPR/2) (passed by half a turn:
+    arrived, no step) and at d one less (not arrived: it steps). The encoder jumps in the
+    first clock of the integrator's busy time (MOVED is set from that clock on)."""
+    b, p = await start_bench(dut, 7)
+    cpr = p["CPR"]
+    n = n_for(cpr)
+    half = (cpr + 1) // 2
+    cfg = setup(p, n)
+    b.plant = plant_for(cpr, n)
+    b.plant.p_long = 0.0
+    b.set_cfg(cfg)
+    s = b.edge + 1
+    jumps = {0: half, 1: half - 1}            # position -> d at the next position's start
+
+    def jump(bench: Bench, f: int, o: dict) -> None:
+        if o["integ_start"] and o["pos_index"] in jumps:    # f = E0: jump at edge E0 + 1
+            tg = sm.targets(bench.trace.inp[s]["enc_count"], n, cfg.step_int,
+                            cfg.step_frac, cpr)
+            want = (tg[o["pos_index"] + 1] - jumps.pop(o["pos_index"])) % cpr
+            bench.moves[f + 1] = (want - bench.count) % cpr
+
+    b.hook = jump
+    b.pending[s] = {"start": 1}
+    await b.run_until_idle(50000, s)
+    b.hook = None
+    res = check_seek(b.trace, s, cfg, cpr, None, rest_check=False)
+    assert res.kind == "done"
+    assert res.positions[1]["steps"] == 0 and res.positions[2]["steps"] > 0
+    q = res.positions
+    assert (q[1]["target"] - q[1]["count"]) % cpr == half    # left where it was
+    for pos in q[2:]:
+        assert 0 <= (pos["count"] - pos["target"]) % cpr <= b.plant.kmax, pos
+    assert all(t.flags & 1 for t in b.trace.tags[:2])
 
 
 def test_model_targets() -> None:

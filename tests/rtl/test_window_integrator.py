@@ -321,6 +321,27 @@ async def large_values_default_widths(dut) -> None:
         assert got == ref.accepted == from_log(clocks, w)
 
 
+def test_model_widths() -> None:
+    """The model's widths hold the extremes for every (DW, NW); SW is the least that
+    holds the largest window at full scale."""
+    for dw in (8, 16, 24, 32):
+        for nw in (1, 6, 20):
+            nmax = (1 << nw) - 1
+            lo, hi = -(1 << (dw - 1)), (1 << (dw - 1)) - 1
+            sw, qw = im.sum_width(dw, nw), im.sumsq_width(dw, nw)
+            for y in (lo, hi):
+                s, q = nmax * y, nmax * y * y
+                assert -(1 << (sw - 1)) <= s < 1 << (sw - 1) and 0 <= q < 1 << qw
+            assert nmax * lo < -(1 << (sw - 2)) or nw == 1   # SW - 1 bits would not do
+            # (QW is one bit more than the sum of squares needs: it fits in QW - 1.)
+            assert nmax * lo * lo < 1 << (qw - 1)
+    r = im.window([-128, 127, 0], 8, 6, tag=5)
+    assert (r.n, r.sum, r.sumsq, r.tag) == (3, -1, 128 * 128 + 127 * 127, 5)
+    with pytest.raises(ValueError):
+        im.window([128], 8, 6)
+    assert im.to_signed(im.to_unsigned(-5, 12), 12) == -5
+
+
 PARAMS = [{}, {"DW": 8, "NW": 6, "TW": 8}, {"DW": 16, "NW": 10, "TW": 16}]
 
 

@@ -109,6 +109,24 @@ def decode(a: Sequence[int], b: Sequence[int], cpr: int, count0: int = 0,
     return out
 
 
+def decode_pins(a: Sequence[int], b: Sequence[int], cpr: int, count0: int = 0,
+                z: Sequence[int] | None = None, icw: int = 16,
+                latency: int = LATENCY) -> Decoded:
+    """Expected decoder outputs per clock for raw pin samples (one per clock).
+
+    Output k is what the RTL shows ``latency`` clocks after pin sample k was applied
+    (the first ``latency`` outputs repeat the initial state), i.e. ``decode`` of the
+    same samples delayed by the synchroniser and the output register.
+    """
+    d = decode(a, b, cpr, count0, z=z, icw=icw)
+    out = Decoded()
+    for name in ("count", "fwd", "bwd", "illegal", "illegal_count", "index"):
+        seq = getattr(d, name)
+        first = seq[0] if name in ("count", "illegal_count") else 0
+        setattr(out, name, ([first] * latency + seq)[: len(seq)])
+    return out
+
+
 def waveform(moves: Iterable[int], phase0: int = 0) -> tuple[list[int], list[int]]:
     """Pin sequences (A, B) for a sequence of per-clock phase steps.
 
