@@ -62,7 +62,8 @@ def run(seeds: int, positions: int = 90, workers: int = 2, first_seed: int = 100
     rms = math.sqrt(sum(e * e for e in errs) / len(errs))
     mean = sum(errs) / len(errs)
     return {
-        "seeds": seeds, "positions": positions, "workers": workers, "crb_arcsec": bound, "rms_arcsec": rms,
+        "seeds": seeds, "positions": positions, "workers": workers,
+        "crb_arcsec": bound, "rms_arcsec": rms,
         "mean_arcsec": mean, "rms_over_crb": rms / bound,
         "max_abs_arcsec": max(abs(e) for e in errs),
         "mean_sigma_arcsec": sum(r["sigma_arcsec"] for r in results) / len(results),

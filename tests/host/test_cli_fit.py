@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
 from nsfpga import cli
 from nsfpga.estimators import crb_arcsec, fit_ls, wrap_deg_diff
 from nsfpga.records import RecordWriter
@@ -50,7 +51,8 @@ def model_csv(
     y = 0.4 + AMPLITUDE_V * np.cos(theta - math.radians(heading)) + rng.normal(0, noise, n)
     lines = [f"# cpr={cpr}"] if comment_cpr else []
     lines.append("index,encoder,gyro_v,t_s,label")
-    lines += [f"{i},{e},{float(v)!r},{3.0 * i},p{i}" for i, (e, v) in enumerate(zip(enc, y, strict=True))]
+    rows = enumerate(zip(enc, y, strict=True))
+    lines += [f"{i},{e},{float(v)!r},{3.0 * i},p{i}" for i, (e, v) in rows]
     path.write_text("\n".join(lines) + "\n")
     return theta, y
 

@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+
 from nsfpga.errors import InputError
 from nsfpga.estimators import (
     ARCSEC_PER_RAD,

@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import platformdirs
 import pytest
+
 from nsfpga import records as records_mod
 from nsfpga.errors import InputError
 from nsfpga.records import (
