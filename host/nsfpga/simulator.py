@@ -282,8 +282,9 @@ class SimulatedInstrument:
         self.profile = profile or SimProfile()
         heading_deg = _finite("heading_deg", heading_deg)
         latitude_deg = _finite("latitude_deg", latitude_deg)
-        if not -89.0 <= latitude_deg <= 89.0:
-            raise InputError(f"latitude_deg must be within -89..89, got {latitude_deg}")
+        if not -90.0 < latitude_deg < 90.0:
+            raise InputError(
+                f"latitude must be strictly between -90 and 90 degrees, got {latitude_deg}")
         noise_mv = _finite("noise_mv", noise_mv)
         if noise_mv < 0:
             raise InputError(f"noise_mv must be >= 0, got {noise_mv}")

@@ -120,7 +120,7 @@ def test_profile_consistency() -> None:
 
 
 @pytest.mark.parametrize("kwargs", [
-    {"latitude_deg": 89.5}, {"latitude_deg": -90.0}, {"noise_mv": -0.1}, {"seed": -1},
+    {"latitude_deg": 90.0}, {"latitude_deg": -90.0}, {"noise_mv": -0.1}, {"seed": -1},
     {"seed": 1.5}, {"amplitude_v": -1.0}, {"heading_deg": math.nan}, {"adc_fs_v": 0.0},
     {"step_error_counts": -1.0}, {"cpr": 2},
 ])
