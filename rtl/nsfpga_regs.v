@@ -7,9 +7,9 @@
 // from reg_addr, whether a write to that address is allowed.
 //
 // Holds the seek configuration, turns CTRL writes into one-clock pulses, shows the head
-// record of the record FIFO as eight words (packed as in nsfpga_top: {sumsq, sum, n, count,
-// flags, index} from the MSB down, index in the lowest 16 bits) and pops it when REC_POP is
-// written with that record's index. Wide values (sums, accumulators) are read as 32-bit
+// record of the record FIFO as the words REC_0 .. REC_14 (the record is packed by
+// nsfpga_top with its fields at the OFF_* positions below, index in the lowest 16 bits)
+// and pops it when REC_POP is written with that record's index. Wide values (sums, accumulators) are read as 32-bit
 // words, least significant first, sign- or zero-extended to 96 bits.
 module nsfpga_regs #(
     parameter CLK_HZ    = 50_000_000,
@@ -25,7 +25,9 @@ module nsfpga_regs #(
     parameter XW        = SW + G + 2 + PW,
     parameter MW        = XW + 2,
     parameter ADC_FS_UV = 10_000_000,
-    parameter RECW      = 32 + CW + NW + SW + QW,
+    parameter FW        = 8,
+    parameter TSW       = 48,
+    parameter RECW      = 32 + 2 * CW + 3 * NW + SW + QW + 2 * DW + TSW,
     parameter LW        = 5
 ) (
     input  wire            clk,
@@ -46,6 +48,10 @@ module nsfpga_regs #(
     output reg  [15:0]     cfg_step_half,
     output reg  [15:0]     cfg_stable,
     output reg  [31:0]     cfg_timeout,
+    output reg  [FW-1:0]   cfg_enc_filter,
+    output reg  [CW-1:0]   cfg_home_value,
+    output reg  [DW-1:0]   cfg_adc_limit,
+    output reg             ctl_home,
     output reg             ctl_start,
     output reg             ctl_abort,
     output reg             ctl_fifo_clear,
@@ -57,7 +63,10 @@ module nsfpga_regs #(
     input  wire [15:0]     pos_index,
     input  wire [CW-1:0]   enc_count,
     input  wire [15:0]     enc_illegal_count,
+    input  wire            enc_homed,
+    input  wire [15:0]     enc_index_err_count,
     input  wire [DW-1:0]   adc_last,
+    input  wire [15:0]     adc_overruns,
     // record FIFO head
     input  wire            rec_valid,
     input  wire [RECW-1:0] rec_data,
@@ -86,16 +95,28 @@ module nsfpga_regs #(
     localparam [31:0] CAPS = (DW << 24) | (SW << 16) | (G << 8) | ITER;
 
     // record fields, from the LSB up
-    localparam OFF_FLAGS = 16;
-    localparam OFF_COUNT = 32;
-    localparam OFF_N     = OFF_COUNT + CW;
-    localparam OFF_SUM   = OFF_N + NW;
-    localparam OFF_SUMSQ = OFF_SUM + SW;
+    localparam OFF_FLAGS  = 16;
+    localparam OFF_COUNT  = 32;
+    localparam OFF_SPREAD = OFF_COUNT + CW;
+    localparam OFF_N      = OFF_SPREAD + CW;
+    localparam OFF_SUM    = OFF_N + NW;
+    localparam OFF_SUMSQ  = OFF_SUM + SW;
+    localparam OFF_MIN    = OFF_SUMSQ + QW;
+    localparam OFF_MAX    = OFF_MIN + DW;
+    localparam OFF_SAT    = OFF_MAX + DW;
+    localparam OFF_OOR    = OFF_SAT + NW;
+    localparam OFF_TSTAMP = OFF_OOR + NW;
 
     wire [15:0]   rec_index = rec_data[15:0];
     wire [15:0]   rec_flags = rec_data[OFF_FLAGS +: 16];
     wire [CW-1:0] rec_count = rec_data[OFF_COUNT +: CW];
+    wire [CW-1:0] rec_spread = rec_data[OFF_SPREAD +: CW];
     wire [NW-1:0] rec_n     = rec_data[OFF_N +: NW];
+    wire [DW-1:0] rec_min   = rec_data[OFF_MIN +: DW];
+    wire [DW-1:0] rec_max   = rec_data[OFF_MAX +: DW];
+    wire [NW-1:0] rec_sat   = rec_data[OFF_SAT +: NW];
+    wire [NW-1:0] rec_oor   = rec_data[OFF_OOR +: NW];
+    wire [63:0]   rec_tstamp = {{(64 - TSW){1'b0}}, rec_data[OFF_TSTAMP +: TSW]};
     wire [63:0]   rec_sum   = {{(64 - SW){rec_data[OFF_SUM + SW - 1]}}, rec_data[OFF_SUM +: SW]};
     wire [95:0]   rec_sumsq = {{(96 - QW){1'b0}}, rec_data[OFF_SUMSQ +: QW]};
     wire [95:0]   x96       = {{(96 - XW){acc_x[XW-1]}}, acc_x};
@@ -110,6 +131,7 @@ module nsfpga_regs #(
         ctl_start      <= 1'b0;
         ctl_abort      <= 1'b0;
         ctl_fifo_clear <= 1'b0;
+        ctl_home       <= 1'b0;
         rec_pop        <= 1'b0;
         if (rst) begin
             cfg_npos      <= NPOS_RESET[PW:0];
@@ -120,12 +142,16 @@ module nsfpga_regs #(
             cfg_step_half <= 16'd100;
             cfg_stable    <= STABLE_RESET[15:0];
             cfg_timeout   <= CLK_HZ;
+            cfg_enc_filter <= {FW{1'b0}};
+            cfg_home_value <= {CW{1'b0}};
+            cfg_adc_limit  <= {1'b0, {(DW - 1){1'b1}}};
         end else if (reg_wr) begin
             case (reg_addr)
                 REG_CTRL: begin
                     ctl_start      <= reg_wdata[BIT_CTRL_START];
                     ctl_abort      <= reg_wdata[BIT_CTRL_ABORT];
                     ctl_fifo_clear <= reg_wdata[BIT_CTRL_FIFO_CLEAR];
+                    ctl_home       <= reg_wdata[BIT_CTRL_HOME];
                 end
                 REG_NPOS:          cfg_npos      <= reg_wdata[PW:0];
                 REG_STEP_INT:      cfg_step_int  <= reg_wdata[CW-1:0];
@@ -135,6 +161,9 @@ module nsfpga_regs #(
                 REG_STEP_HALF:     cfg_step_half <= reg_wdata[15:0];
                 REG_STABLE_CLKS:   cfg_stable    <= reg_wdata[15:0];
                 REG_INDEX_TIMEOUT: cfg_timeout   <= reg_wdata;
+                REG_ENC_FILTER:    cfg_enc_filter <= reg_wdata[FW-1:0];
+                REG_ENC_HOME_VALUE: cfg_home_value <= reg_wdata[CW-1:0];
+                REG_ADC_LIMIT:     cfg_adc_limit <= reg_wdata[DW-1:0];
                 REG_REC_POP:       rec_pop       <= rec_valid && (reg_wdata[15:0] == rec_index);
                 default: ;
             endcase
@@ -157,6 +186,7 @@ module nsfpga_regs #(
         status[BIT_STATUS_HEADING_VALID] = acc_heading_valid;
         status[BIT_STATUS_ACC_BUSY]      = acc_busy;
         status[BIT_STATUS_ACC_OVERFLOW]  = acc_overflow;
+        status[BIT_STATUS_HOMED]         = enc_homed;
     end
 
     always @(posedge clk) begin
@@ -176,6 +206,8 @@ module nsfpga_regs #(
                 REG_ENC_COUNT:     reg_rdata <= {{(32 - CW){1'b0}}, enc_count};
                 REG_ENC_ILLEGAL:   reg_rdata <= {16'd0, enc_illegal_count};
                 REG_ADC_LAST:      reg_rdata <= {{(32 - DW){adc_last[DW-1]}}, adc_last};
+                REG_ENC_INDEX_ERR: reg_rdata <= {16'd0, enc_index_err_count};
+                REG_ADC_OVERRUNS:  reg_rdata <= {16'd0, adc_overruns};
                 REG_NPOS:          reg_rdata <= {{(31 - PW){1'b0}}, cfg_npos};
                 REG_STEP_INT:      reg_rdata <= {{(32 - CW){1'b0}}, cfg_step_int};
                 REG_STEP_FRAC:     reg_rdata <= cfg_step_frac;
@@ -184,15 +216,25 @@ module nsfpga_regs #(
                 REG_STEP_HALF:     reg_rdata <= {16'd0, cfg_step_half};
                 REG_STABLE_CLKS:   reg_rdata <= {16'd0, cfg_stable};
                 REG_INDEX_TIMEOUT: reg_rdata <= cfg_timeout;
+                REG_ENC_FILTER:    reg_rdata <= {{(32 - FW){1'b0}}, cfg_enc_filter};
+                REG_ENC_HOME_VALUE: reg_rdata <= {{(32 - CW){1'b0}}, cfg_home_value};
+                REG_ADC_LIMIT:     reg_rdata <= {{(32 - DW){1'b0}}, cfg_adc_limit};
                 REG_REC_LEVEL:     reg_rdata <= {{(32 - LW){1'b0}}, rec_level};
                 REG_REC_0:         reg_rdata <= rec_valid ? {rec_index, rec_flags} : 32'd0;
                 REG_REC_1:         reg_rdata <= {{(32 - CW){1'b0}}, rec_count};
-                REG_REC_2:         reg_rdata <= {{(32 - NW){1'b0}}, rec_n};
-                REG_REC_3:         reg_rdata <= rec_sum[31:0];
-                REG_REC_4:         reg_rdata <= rec_sum[63:32];
-                REG_REC_5:         reg_rdata <= rec_sumsq[31:0];
-                REG_REC_6:         reg_rdata <= rec_sumsq[63:32];
-                REG_REC_7:         reg_rdata <= rec_sumsq[95:64];
+                REG_REC_2:         reg_rdata <= {{(32 - CW){1'b0}}, rec_spread};
+                REG_REC_3:         reg_rdata <= {{(32 - NW){1'b0}}, rec_n};
+                REG_REC_4:         reg_rdata <= rec_sum[31:0];
+                REG_REC_5:         reg_rdata <= rec_sum[63:32];
+                REG_REC_6:         reg_rdata <= rec_sumsq[31:0];
+                REG_REC_7:         reg_rdata <= rec_sumsq[63:32];
+                REG_REC_8:         reg_rdata <= rec_sumsq[95:64];
+                REG_REC_9:         reg_rdata <= {{(32 - DW){rec_min[DW-1]}}, rec_min};
+                REG_REC_10:        reg_rdata <= {{(32 - DW){rec_max[DW-1]}}, rec_max};
+                REG_REC_11:        reg_rdata <= {{(32 - NW){1'b0}}, rec_sat};
+                REG_REC_12:        reg_rdata <= {{(32 - NW){1'b0}}, rec_oor};
+                REG_REC_13:        reg_rdata <= rec_tstamp[31:0];
+                REG_REC_14:        reg_rdata <= rec_tstamp[63:32];
                 REG_ACC_X0:        reg_rdata <= x96[31:0];
                 REG_ACC_X1:        reg_rdata <= x96[63:32];
                 REG_ACC_X2:        reg_rdata <= x96[95:64];

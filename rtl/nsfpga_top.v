@@ -1,10 +1,12 @@
 `default_nettype none
 // nsfpga_top: the north-finder core, pins only.
 //
-// Encoder A/B/Z -> quad_decoder; ADC pins -> adc_parallel_rx -> window_integrator, which
-// the sequencer starts once per position after indexing the turntable (step/dir) and
-// settling. Each window's record {sumsq, sum, n, count, flags, index} goes both to the
-// record FIFO (read by the host) and, through count_to_angle, to the seek accumulator
+// Encoder A/B/Z -> quad_decoder (glitch filter, 4x decoding, homing and index check);
+// the gyro ADC -> a front end chosen by ADC_FRONTEND (0: adc_spi, a 24-bit SPI ADC with
+// data-ready; 1: sd_adc_rx + cic_decimator, a 1-bit sigma-delta modulator clocked by the
+// FPGA) -> window_integrator, which the sequencer starts once per position after indexing
+// the turntable (step/dir) and settling. Each window's record (fields in nsfpga_regs) goes
+// both to the record FIFO (read by the host) and, through count_to_angle, to the seek accumulator
 // (CORDIC rotation of the window sum by the encoder angle, then the vectoring that gives
 // the on-chip heading). The host reaches the register file through uart_rx -> frame_rx ->
 // reg_bridge -> uart_tx. One clock domain; every pin input is synchronised in its block.
@@ -20,15 +22,26 @@ module nsfpga_top #(
     parameter PW           = 12,
     parameter ADC_FS_UV    = 10_000_000,
     parameter FIFO_DEPTH   = 16,
-    parameter FRAME_TIMEOUT_CLKS = CLKS_PER_BIT * 100
+    parameter FRAME_TIMEOUT_CLKS = CLKS_PER_BIT * 100,
+    parameter ADC_FRONTEND = 0,     // 0: SPI ADC, 1: sigma-delta modulator + CIC
+    parameter SPI_CPOL     = 0,
+    parameter SPI_CPHA     = 1,
+    parameter SPI_SCLK_DIV = 4,
+    parameter SD_MCLK_DIV  = 16,
+    parameter CIC_K        = 3,
+    parameter CIC_R        = 1024
 ) (
     input  wire          clk,
     input  wire          rst,
     input  wire          enc_a,
     input  wire          enc_b,
     input  wire          enc_z,
-    input  wire          adc_drdy,
-    input  wire [DW-1:0] adc_data,
+    input  wire          adc_drdy_n,
+    input  wire          adc_miso,
+    output wire          adc_sclk,
+    output wire          adc_cs_n,
+    output wire          sd_mclk,
+    input  wire          sd_data,
     output wire          step,
     output wire          dir,
     input  wire          uart_rx,
@@ -42,9 +55,14 @@ module nsfpga_top #(
     localparam QW   = 2 * DW - 1 + NW;
     localparam XW   = SW + G + 2 + PW;
     localparam MW   = XW + 2;
-    localparam TW   = 32 + CW;
-    localparam RECW = TW + NW + SW + QW;
+    localparam TW   = 32;           // tag: {flags, index}
+    localparam TSW  = 48;
+    localparam FW   = 8;
+    localparam RECW = 32 + 2 * CW + 3 * NW + SW + QW + 2 * DW + TSW;
     localparam LW   = $clog2(FIFO_DEPTH) + 1;
+    /* verilator lint_off UNUSEDPARAM */
+`include "nsfpga_regmap.vh"
+    /* verilator lint_on UNUSEDPARAM */
 
     // ---------------------------------------------------------------- encoder
     wire [CW-1:0] enc_count;
@@ -52,28 +70,73 @@ module nsfpga_top #(
     wire          enc_illegal;
     wire [15:0]   enc_illegal_count;
     wire          enc_fwd, enc_bwd, enc_index;
+    wire          enc_homed, enc_index_err;
+    wire [15:0]   enc_index_err_count;
+    wire [FW-1:0] cfg_enc_filter;
+    wire [CW-1:0] cfg_home_value;
+    wire          ctl_home;
 
-    quad_decoder #(.CPR(CPR), .CW(CW), .ICW(16)) u_quad (
+    quad_decoder #(.CPR(CPR), .CW(CW), .ICW(16), .FW(FW)) u_quad (
         .clk(clk), .rst(rst),
         .a(enc_a), .b(enc_b), .z(enc_z),
+        .cfg_filter(cfg_enc_filter),
         .load(1'b0), .load_value({CW{1'b0}}),
+        .home(ctl_home), .home_value(cfg_home_value), .homed(enc_homed),
         .count(enc_count), .moved(enc_moved), .fwd(enc_fwd), .bwd(enc_bwd),
-        .illegal(enc_illegal), .illegal_count(enc_illegal_count), .index(enc_index)
+        .illegal(enc_illegal), .illegal_count(enc_illegal_count), .index(enc_index),
+        .index_err(enc_index_err), .index_err_count(enc_index_err_count)
     );
 
     // ---------------------------------------------------------------- gyro ADC
     wire          smp_valid;
     wire [DW-1:0] smp_data;
+    wire          smp_sat;
+    wire          adc_overrun;
     reg  [DW-1:0] adc_last;
+    reg  [15:0]   adc_overruns;
 
-    adc_parallel_rx #(.DW(DW)) u_adc (
-        .clk(clk), .rst(rst), .drdy(adc_drdy), .data(adc_data),
-        .m_axis_tvalid(smp_valid), .m_axis_tdata(smp_data)
-    );
+    generate
+        if (ADC_FRONTEND == 0) begin : g_spi
+            adc_spi #(.DW(DW), .CPOL(SPI_CPOL), .CPHA(SPI_CPHA), .SCLK_DIV(SPI_SCLK_DIV)) u_adc (
+                .clk(clk), .rst(rst),
+                .drdy_n(adc_drdy_n), .miso(adc_miso), .sclk(adc_sclk), .cs_n(adc_cs_n),
+                .m_axis_tvalid(smp_valid), .m_axis_tdata(smp_data), .m_axis_tuser(smp_sat),
+                .overrun(adc_overrun)
+            );
+            assign sd_mclk = 1'b0;
+            /* verilator lint_off UNUSEDSIGNAL */
+            wire unused_sd = sd_data;
+            /* verilator lint_on UNUSEDSIGNAL */
+        end else begin : g_sd
+            wire sd_bit_valid, sd_bit;
+
+            sd_adc_rx #(.MCLK_DIV(SD_MCLK_DIV)) u_sd (
+                .clk(clk), .rst(rst), .sd_mclk(sd_mclk), .sd_data(sd_data),
+                .m_axis_tvalid(sd_bit_valid), .m_axis_tdata(sd_bit)
+            );
+
+            cic_decimator #(.K(CIC_K), .R(CIC_R), .DW(DW)) u_cic (
+                .clk(clk), .rst(rst),
+                .s_axis_tvalid(sd_bit_valid), .s_axis_tdata(sd_bit),
+                .m_axis_tvalid(smp_valid), .m_axis_tdata(smp_data), .m_axis_tuser(smp_sat)
+            );
+            assign adc_overrun = 1'b0;
+            assign adc_sclk    = 1'b0;
+            assign adc_cs_n    = 1'b1;
+            /* verilator lint_off UNUSEDSIGNAL */
+            wire unused_spi = &{1'b0, adc_drdy_n, adc_miso};
+            /* verilator lint_on UNUSEDSIGNAL */
+        end
+    endgenerate
 
     always @(posedge clk) begin
-        if (rst) adc_last <= {DW{1'b0}};
-        else if (smp_valid) adc_last <= smp_data;
+        if (rst) begin
+            adc_last     <= {DW{1'b0}};
+            adc_overruns <= 16'd0;
+        end else begin
+            if (smp_valid) adc_last <= smp_data;
+            if (adc_overrun && adc_overruns != 16'hFFFF) adc_overruns <= adc_overruns + 1'b1;
+        end
     end
 
     // ---------------------------------------------------------------- register file
@@ -105,6 +168,7 @@ module nsfpga_top #(
         .cfg_settle(cfg_settle), .cfg_window(cfg_window), .cfg_step_half(cfg_step_half),
         .cfg_stable(cfg_stable), .cfg_timeout(cfg_timeout),
         .enc_count(enc_count), .enc_moved(enc_moved), .enc_illegal(enc_illegal),
+        .pos_events({adc_overrun, enc_index_err}),
         .integ_busy(integ_busy),
         .step(step), .dir(dir),
         .integ_start(integ_start), .integ_n(integ_n),
@@ -115,21 +179,39 @@ module nsfpga_top #(
     );
 
     // ---------------------------------------------------------------- window integrator
-    wire          win_valid, win_ready;
-    wire [NW-1:0] win_n;
-    wire [SW-1:0] win_sum;
-    wire [QW-1:0] win_sumsq;
-    wire [TW-1:0] win_tag;
+    wire           win_valid, win_ready;
+    wire [NW-1:0]  win_n, win_sat, win_oor;
+    wire [SW-1:0]  win_sum;
+    wire [QW-1:0]  win_sumsq;
+    wire [TW-1:0]  win_tag;
+    wire [DW-1:0]  win_min, win_max;
+    wire [TSW-1:0] win_tstamp;
+    wire [CW-1:0]  win_count, win_spread;
+    wire [DW-1:0]  cfg_adc_limit;
 
-    window_integrator #(.DW(DW), .NW(NW), .TW(TW)) u_win (
+    window_integrator #(.DW(DW), .NW(NW), .TW(TW), .CPR(CPR), .CW(CW), .TSW(TSW)) u_win (
         .clk(clk), .rst(rst),
         .start(integ_start), .n_samples(integ_n),
-        .tag_in({pos_count, pos_flags, pos_index}), .busy(integ_busy),
-        .s_axis_tvalid(smp_valid), .s_axis_tdata(smp_data),
+        .tag_in({pos_flags, pos_index}), .busy(integ_busy),
+        .enc_count(enc_count), .cfg_limit(cfg_adc_limit),
+        .s_axis_tvalid(smp_valid), .s_axis_tdata(smp_data), .s_axis_tuser(smp_sat),
         .m_axis_tvalid(win_valid), .m_axis_tready(win_ready),
         .m_axis_n(win_n), .m_axis_sum(win_sum), .m_axis_sumsq(win_sumsq),
-        .m_axis_tag(win_tag)
+        .m_axis_tag(win_tag), .m_axis_min(win_min), .m_axis_max(win_max),
+        .m_axis_sat(win_sat), .m_axis_oor(win_oor), .m_axis_tstamp(win_tstamp),
+        .m_axis_count(win_count), .m_axis_spread(win_spread)
     );
+
+    // The sequencer's flags, plus the window's own: saturated and out-of-range samples.
+    reg [15:0] rec_flags;
+    always @* begin
+        rec_flags = win_tag[31:16];
+        rec_flags[BIT_REC_0_FLAG_SATURATED]    = win_sat != {NW{1'b0}};
+        rec_flags[BIT_REC_0_FLAG_OUT_OF_RANGE] = win_oor != {NW{1'b0}};
+    end
+    wire [RECW-1:0] rec_in = {win_tstamp, win_oor, win_sat, win_max, win_min, win_sumsq,
+                              win_sum, win_n, win_spread, win_count, rec_flags,
+                              win_tag[15:0]};
 
     // The record goes to the FIFO and to the accumulator in the same beat.
     wire fifo_in_ready, c2a_in_ready;
@@ -143,7 +225,7 @@ module nsfpga_top #(
     fifo_sync #(.W(RECW), .DEPTH(FIFO_DEPTH)) u_fifo (
         .clk(clk), .rst(rst), .clear(ctl_fifo_clear),
         .s_axis_tvalid(win_valid && c2a_in_ready), .s_axis_tready(fifo_in_ready),
-        .s_axis_tdata({win_sumsq, win_sum, win_n, win_tag}),
+        .s_axis_tdata(rec_in),
         .m_axis_tvalid(rec_valid), .m_axis_tready(rec_pop), .m_axis_tdata(rec_data),
         .level(rec_level)
     );
@@ -161,7 +243,7 @@ module nsfpga_top #(
     count_to_angle #(.CPR(CPR), .CW(CW), .TW(SW)) u_angle (
         .clk(clk), .rst(rst),
         .s_axis_tvalid(win_valid && fifo_in_ready), .s_axis_tready(c2a_in_ready),
-        .s_axis_count(win_tag[TW-1 -: CW]), .s_axis_tuser(win_sum),
+        .s_axis_count(win_count), .s_axis_tuser(win_sum),
         .m_axis_tvalid(ang_valid), .m_axis_tready(ang_ready),
         .m_axis_angle(ang_theta), .m_axis_tuser(ang_sum)
     );
@@ -217,7 +299,7 @@ module nsfpga_top #(
         .m_axis_addr(req_addr), .m_axis_count(req_count), .m_axis_wdata(req_wdata)
     );
 
-    reg_bridge #(.NREGS(64)) u_bridge (
+    reg_bridge #(.NREGS(REGMAP_NREGS)) u_bridge (
         .clk(clk), .rst(rst),
         .s_axis_tvalid(req_valid), .s_axis_tready(req_ready),
         .s_axis_seq(req_seq), .s_axis_cmd(req_cmd), .s_axis_status(req_status),
@@ -235,7 +317,8 @@ module nsfpga_top #(
 
     nsfpga_regs #(
         .CLK_HZ(CLK_HZ), .CPR(CPR), .CW(CW), .DW(DW), .NW(NW), .SW(SW), .QW(QW), .G(G),
-        .ITER(ITER), .PW(PW), .XW(XW), .MW(MW), .ADC_FS_UV(ADC_FS_UV), .RECW(RECW), .LW(LW)
+        .ITER(ITER), .PW(PW), .XW(XW), .MW(MW), .ADC_FS_UV(ADC_FS_UV), .FW(FW), .TSW(TSW),
+        .RECW(RECW), .LW(LW)
     ) u_regs (
         .clk(clk), .rst(rst),
         .reg_addr(reg_addr), .reg_wr(reg_wr), .reg_wdata(reg_wdata),
@@ -243,10 +326,14 @@ module nsfpga_top #(
         .cfg_npos(cfg_npos), .cfg_step_int(cfg_step_int), .cfg_step_frac(cfg_step_frac),
         .cfg_settle(cfg_settle), .cfg_window(cfg_window), .cfg_step_half(cfg_step_half),
         .cfg_stable(cfg_stable), .cfg_timeout(cfg_timeout),
+        .cfg_enc_filter(cfg_enc_filter), .cfg_home_value(cfg_home_value),
+        .cfg_adc_limit(cfg_adc_limit), .ctl_home(ctl_home),
         .ctl_start(ctl_start), .ctl_abort(ctl_abort), .ctl_fifo_clear(ctl_fifo_clear),
         .seq_busy(seq_busy), .seq_done(seq_done), .seq_timeout(seq_timeout),
         .seq_aborted(seq_aborted), .pos_index(pos_index), .enc_count(enc_count),
-        .enc_illegal_count(enc_illegal_count), .adc_last(adc_last),
+        .enc_illegal_count(enc_illegal_count), .enc_homed(enc_homed),
+        .enc_index_err_count(enc_index_err_count), .adc_last(adc_last),
+        .adc_overruns(adc_overruns),
         .rec_valid(rec_valid), .rec_data(rec_data), .rec_level(rec_level), .rec_pop(rec_pop),
         .acc_busy(acc_busy), .acc_heading_valid(acc_heading_valid), .acc_overflow(acc_overflow),
         .acc_x(acc_x), .acc_y(acc_y), .acc_n(acc_n),
@@ -256,7 +343,7 @@ module nsfpga_top #(
     // Outputs of the blocks that this version of the core does not use yet.
     /* verilator lint_off UNUSEDSIGNAL */
     wire unused = &{1'b0, enc_fwd, enc_bwd, enc_index, seq_target, seq_in_position,
-                    rx_frame_err};
+                    rx_frame_err, pos_count};
     /* verilator lint_on UNUSEDSIGNAL */
 
     assign led_busy  = seq_busy || acc_busy;

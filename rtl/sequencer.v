@@ -30,7 +30,8 @@
 // integ_busy low starts the next position (first check at E+1) or finishes (acc_finish
 // after E). Timeout at edge M+cfg_timeout-1, M the position's first check edge.
 // pos_flags: bit0 MOVED = enc_moved at an edge of ACQ (from the edge after integ_start);
-// bit1 ILLEGAL = enc_illegal at an edge from the position's start edge (s or E) on.
+// bit1 ILLEGAL = enc_illegal at an edge from the position's start edge (s or E) on;
+// bits 3:2 = pos_events[1:0] (index-check error, ADC overrun in the core), the same way.
 // pos_index, pos_count stay fixed and pos_flags only gains bits while integ_busy.
 `default_nettype none
 
@@ -57,6 +58,7 @@ module sequencer #(
     input  wire [CW-1:0] enc_count,
     input  wire          enc_moved,
     input  wire          enc_illegal,
+    input  wire [1:0]    pos_events,    // more per-position events, flagged like enc_illegal
     input  wire          integ_busy,
 
     output reg           step,
@@ -93,6 +95,7 @@ module sequencer #(
     localparam [CW:0]   HALF   = HALF_I[CW:0];
 
     reg [2:0]    state;
+    wire [2:0]   pos_ev = {pos_events, enc_illegal};
     reg [CW-1:0] t_int;          // T = t_int . t_frac, 0 <= t_int < CPR
     reg [31:0]   t_frac;
     reg [CW-1:0] step_int_l;
@@ -164,8 +167,8 @@ module sequencer #(
             acc_clear   <= 1'b0;
             acc_finish  <= 1'b0;
             // the current position's ILLEGAL flag (cleared where a position starts)
-            if (enc_illegal && state != S_IDLE)
-                pos_flags[1] <= 1'b1;
+            if (state != S_IDLE)
+                pos_flags[3:1] <= pos_flags[3:1] | pos_ev;
 
             if (state == S_IDLE) begin
                 if (start) begin
@@ -179,7 +182,7 @@ module sequencer #(
                     step_frac_l <= cfg_step_frac;
                     npos_l      <= cfg_npos;
                     pos_index   <= 16'd0;
-                    pos_flags   <= {14'd0, enc_illegal, 1'b0};
+                    pos_flags   <= {12'd0, pos_ev, 1'b0};
                     move_cnt    <= 32'd0;
                     if (cfg_npos == {(PW+1){1'b0}}) begin
                         done  <= 1'b1;
@@ -252,7 +255,7 @@ module sequencer #(
                                 t_int     <= int_mod[CW-1:0];
                                 t_frac    <= frac_sum[31:0];
                                 pos_index <= idx_next[15:0];
-                                pos_flags <= {14'd0, enc_illegal, 1'b0};
+                                pos_flags <= {12'd0, pos_ev, 1'b0};
                                 move_cnt  <= 32'd0;
                                 state     <= S_MOVE;
                             end

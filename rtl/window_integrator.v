@@ -1,47 +1,111 @@
-// window_integrator: on `start`, sums exactly n_samples samples: N, sum y, sum y^2.
+// window_integrator: on `start`, integrates exactly n_samples samples into one record:
+// N, sum y, sum y^2, min, max, saturated and out-of-range counts, time stamp, encoder
+// count at the window's centre and encoder spread over the window.
 //
-// start (pulse) while idle arms it and latches n_samples; start while busy is ignored.
-// The next n_samples beats with s_axis_tvalid (after the start clock; a beat in the start
-// clock itself is not taken) are summed exactly: sum y (signed, SW = DW + NW bits) and
-// sum y^2 (unsigned, QW = 2 DW - 1 + NW bits); neither can overflow for any N at full
-// scale. tag_in is sampled together with the last sample of the window (with the start
-// for n_samples = 0, which gives a record with N = 0 and zero sums at once). The record
-// is then presented on m_axis (valid/ready) and held stable until accepted.
-// busy = armed, acquiring or holding a record; it is high combinationally with the start
-// pulse, and falls in the clock after the record beat is accepted.
-// Samples arriving while not acquiring are ignored (a sample stream cannot stall).
-// Timing: m_axis_tvalid rises 1 clock after the N-th sample's clock.
+// Protocol. start (pulse) while idle arms it and latches n_samples and cfg_limit; start
+// while busy is ignored. The next n_samples beats with s_axis_tvalid (after the start
+// clock; a beat in the start clock itself is not taken) are the window's samples, index
+// 0 .. N-1. tag_in is sampled together with the last sample (with the start for
+// n_samples = 0, which gives a record with N = 0 at once). The record is then presented
+// on m_axis (valid/ready), every field held stable until accepted. busy = armed,
+// acquiring or holding a record; it is high combinationally with the start pulse, and
+// falls in the clock after the record beat is accepted. Samples arriving while not
+// acquiring are ignored (a sample stream cannot stall).
+// Timing: m_axis_tvalid rises 1 clock after the N-th sample's clock (1 clock after the
+// start for N = 0); one sample per clock, back to back; the next start is taken from the
+// clock after the accept on. All record logic is one register stage (no pipeline).
+//
+// Record fields (formats in docs/fixed-point.md):
+//   m_axis_n      u(NW)   N.
+//   m_axis_sum    s(SW)   sum y, SW = DW + NW; cannot overflow for any N at full scale.
+//   m_axis_sumsq  u(QW)   sum y^2, QW = 2 DW - 1 + NW; cannot overflow either.
+//   m_axis_min    s(DW)   smallest sample; 2^(DW-1) - 1 (the largest code) for N = 0.
+//   m_axis_max    s(DW)   largest sample; -2^(DW-1) (the smallest code) for N = 0.
+//   m_axis_sat    u(NW)   samples with s_axis_tuser = 1 (saturated at the ADC front end).
+//   m_axis_oor    u(NW)   samples out of range: |y| > L, L = cfg_limit (unsigned) latched
+//                         at the start, i.e. y > L or y < -L. So L = 0: every y != 0;
+//                         L = 2^(DW-1) - 1: only y = -2^(DW-1) (the positive side can
+//                         never exceed it); L >= 2^(DW-1): never.
+//   m_axis_tstamp u(TSW)  the free-running sample counter at the window's first sample:
+//                         the number of s_axis_tvalid beats since reset before that
+//                         sample's clock (acquiring or not), mod 2^TSW; for N = 0, the
+//                         number of beats before the start clock.
+//   m_axis_count  u(CW)   enc_count in the clock of sample floor(N/2) (0-based): the
+//                         centre for odd N, the later of the two middle samples for even
+//                         N; for N = 0, enc_count in the start clock.
+//   m_axis_spread u(CW)   max d - min d over the samples, d = (c - c_first) mod CPR read
+//                         as a signed value in (-CPR/2, CPR/2], c = enc_count with each
+//                         sample, c_first the one with sample 0 (so d = 0 there): at rest
+//                         0, a wrap CPR-1 <-> 0 is a step of 1. 0 for N = 0 and N = 1.
+//                         At most CPR - 1. enc_count must be < CPR.
+// The counts sat and oor are at most N < 2^NW: they cannot overflow.
+//
+// Ports: clk, rst (synchronous, active high); start, n_samples, tag_in, cfg_limit (control,
+// sampled at the start except tag_in); busy; s_axis_tvalid/tdata/tuser (sample stream, no
+// tready); enc_count (live encoder count, u(CW)); m_axis_* (record, valid/ready).
 `default_nettype none
 
 module window_integrator #(
-    parameter DW = 24,
-    parameter NW = 20,
-    parameter TW = 48,
-    parameter SW = DW + NW,           // do not override: derived
-    parameter QW = 2 * DW - 1 + NW    // do not override: derived
+    parameter DW  = 24,
+    parameter NW  = 20,
+    parameter TW  = 48,
+    parameter CPR = 460800,
+    parameter TSW = 48,
+    parameter SW  = DW + NW,           // do not override: derived
+    parameter QW  = 2 * DW - 1 + NW,   // do not override: derived
+    parameter CW  = $clog2(CPR)        // do not override: derived
 ) (
     input  wire                 clk,
     input  wire                 rst,
     input  wire                 start,
     input  wire [NW-1:0]        n_samples,
     input  wire [TW-1:0]        tag_in,
+    input  wire [DW-1:0]        cfg_limit,
     output wire                 busy,
 
     input  wire                 s_axis_tvalid,
     input  wire signed [DW-1:0] s_axis_tdata,
+    input  wire                 s_axis_tuser,
+    input  wire [CW-1:0]        enc_count,
 
     output wire                 m_axis_tvalid,
     input  wire                 m_axis_tready,
     output reg  [NW-1:0]        m_axis_n,
     output reg  signed [SW-1:0] m_axis_sum,
     output reg  [QW-1:0]        m_axis_sumsq,
-    output reg  [TW-1:0]        m_axis_tag
+    output reg  [TW-1:0]        m_axis_tag,
+    output reg  signed [DW-1:0] m_axis_min,
+    output reg  signed [DW-1:0] m_axis_max,
+    output reg  [NW-1:0]        m_axis_sat,
+    output reg  [NW-1:0]        m_axis_oor,
+    output reg  [TSW-1:0]       m_axis_tstamp,
+    output reg  [CW-1:0]        m_axis_count,
+    output wire [CW-1:0]        m_axis_spread
 );
 
     localparam [1:0] S_IDLE = 2'd0, S_ACQ = 2'd1, S_OUT = 2'd2;
 
-    reg [1:0]    state;
-    reg [NW-1:0] remaining;          // samples still to take, >= 1 while acquiring
+    localparam signed [DW-1:0] YMIN = {1'b1, {(DW-1){1'b0}}};
+    localparam signed [DW-1:0] YMAX = {1'b0, {(DW-1){1'b1}}};
+
+    // Encoder differences: c - c_first is in (-CPR, CPR) and CPR <= 2^CW, so CW + 2 bits
+    // (signed) hold it and it +- CPR.
+    localparam integer EW         = CW + 2;
+    localparam integer CPR_I      = CPR;
+    localparam integer HALF_LO_I  = CPR / 2;             // floor(CPR/2)
+    localparam integer NHALF_HI_I = -((CPR + 1) / 2);    // -ceil(CPR/2)
+    localparam signed [EW-1:0] CPR_E    = CPR_I[EW-1:0];
+    localparam signed [EW-1:0] HALF_LO  = HALF_LO_I[EW-1:0];
+    localparam signed [EW-1:0] NHALF_HI = NHALF_HI_I[EW-1:0];
+
+    reg [1:0]     state;
+    reg [NW-1:0]  remaining;         // samples still to take, >= 1 while acquiring
+    reg [NW-1:0]  centre_rem;        // remaining at sample floor(N/2): N - floor(N/2)
+    reg           first;             // the next sample taken is sample 0
+    reg [DW-1:0]  limit;
+    reg [TSW-1:0] tsc;               // free-running sample counter
+    reg [CW-1:0]  c_first;
+    reg signed [EW-1:0] dmin, dmax;  // extremes of d; both 0 from sample 0 on
 
     // y^2: the 2 DW-bit signed product is non-negative and <= 2^(2 DW - 2), so its low
     // 2 DW - 1 bits hold it exactly as an unsigned number.
@@ -52,26 +116,69 @@ module window_integrator #(
     wire signed [SW-1:0]   y_ext   = {{NW{s_axis_tdata[DW-1]}}, s_axis_tdata};
     wire [QW-1:0]          sq_ext  = {{NW{1'b0}}, sq};
 
+    // |y| as DW-bit unsigned (|-2^(DW-1)| = 2^(DW-1) fits).
+    wire [DW-1:0] y_u = s_axis_tdata;
+    wire [DW-1:0] mag = y_u[DW-1] ? (~y_u + 1'b1) : y_u;
+    wire          oor = mag > limit;
+
+    // d = (c - c_first) mod CPR in (-CPR/2, CPR/2]: diff > floor(CPR/2) <=> 2 diff > CPR;
+    // diff <= -ceil(CPR/2) <=> 2 diff <= -CPR.
+    wire signed [EW-1:0] diff = $signed({2'b00, enc_count}) - $signed({2'b00, c_first});
+    wire signed [EW-1:0] d    = (diff > HALF_LO)  ? diff - CPR_E :
+                                (diff <= NHALF_HI) ? diff + CPR_E : diff;
+
     wire take = (state == S_ACQ) && s_axis_tvalid;
 
     assign busy          = (state != S_IDLE) || start;
     assign m_axis_tvalid = (state == S_OUT);
+    // dmax - dmin is in [0, CPR - 1] < 2^CW, so the low CW bits give it exactly.
+    assign m_axis_spread = dmax[CW-1:0] - dmin[CW-1:0];
+
+    always @(posedge clk) begin
+        if (rst)
+            tsc <= {TSW{1'b0}};
+        else if (s_axis_tvalid)
+            tsc <= tsc + 1'b1;
+    end
 
     always @(posedge clk) begin
         if (rst) begin
-            state        <= S_IDLE;
-            remaining    <= {NW{1'b0}};
-            m_axis_n     <= {NW{1'b0}};
-            m_axis_sum   <= {SW{1'b0}};
-            m_axis_sumsq <= {QW{1'b0}};
-            m_axis_tag   <= {TW{1'b0}};
+            state         <= S_IDLE;
+            remaining     <= {NW{1'b0}};
+            centre_rem    <= {NW{1'b0}};
+            first         <= 1'b0;
+            limit         <= {DW{1'b0}};
+            c_first       <= {CW{1'b0}};
+            dmin          <= {EW{1'b0}};
+            dmax          <= {EW{1'b0}};
+            m_axis_n      <= {NW{1'b0}};
+            m_axis_sum    <= {SW{1'b0}};
+            m_axis_sumsq  <= {QW{1'b0}};
+            m_axis_tag    <= {TW{1'b0}};
+            m_axis_min    <= YMAX;
+            m_axis_max    <= YMIN;
+            m_axis_sat    <= {NW{1'b0}};
+            m_axis_oor    <= {NW{1'b0}};
+            m_axis_tstamp <= {TSW{1'b0}};
+            m_axis_count  <= {CW{1'b0}};
         end else begin
             case (state)
                 S_IDLE: if (start) begin
-                    m_axis_n     <= n_samples;
-                    m_axis_sum   <= {SW{1'b0}};
-                    m_axis_sumsq <= {QW{1'b0}};
-                    remaining    <= n_samples;
+                    m_axis_n      <= n_samples;
+                    m_axis_sum    <= {SW{1'b0}};
+                    m_axis_sumsq  <= {QW{1'b0}};
+                    m_axis_min    <= YMAX;
+                    m_axis_max    <= YMIN;
+                    m_axis_sat    <= {NW{1'b0}};
+                    m_axis_oor    <= {NW{1'b0}};
+                    m_axis_tstamp <= tsc;
+                    m_axis_count  <= enc_count;
+                    dmin          <= {EW{1'b0}};
+                    dmax          <= {EW{1'b0}};
+                    limit         <= cfg_limit;
+                    remaining     <= n_samples;
+                    centre_rem    <= n_samples - (n_samples >> 1);
+                    first         <= 1'b1;
                     if (n_samples == {NW{1'b0}}) begin
                         m_axis_tag <= tag_in;
                         state      <= S_OUT;
@@ -82,6 +189,24 @@ module window_integrator #(
                 S_ACQ: if (take) begin
                     m_axis_sum   <= m_axis_sum + y_ext;
                     m_axis_sumsq <= m_axis_sumsq + sq_ext;
+                    if (s_axis_tdata < m_axis_min)
+                        m_axis_min <= s_axis_tdata;
+                    if (s_axis_tdata > m_axis_max)
+                        m_axis_max <= s_axis_tdata;
+                    m_axis_sat   <= m_axis_sat + {{(NW-1){1'b0}}, s_axis_tuser};
+                    m_axis_oor   <= m_axis_oor + {{(NW-1){1'b0}}, oor};
+                    first        <= 1'b0;
+                    if (first) begin
+                        m_axis_tstamp <= tsc;
+                        c_first       <= enc_count;
+                    end else begin
+                        if (d < dmin)
+                            dmin <= d;
+                        if (d > dmax)
+                            dmax <= d;
+                    end
+                    if (remaining == centre_rem)
+                        m_axis_count <= enc_count;
                     remaining    <= remaining - 1'b1;
                     if (remaining == {{(NW-1){1'b0}}, 1'b1}) begin
                         m_axis_tag <= tag_in;

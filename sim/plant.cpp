@@ -10,12 +10,17 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kPaperAmplitudeV = 3.23;  // the paper scenario's amplitude at 45 deg
 constexpr double kPaperLatitudeDeg = 45.0;
+constexpr int kDrdyGapClks = 4;            // drdy_n high before a conversion, if not read
 
 int64_t floor_mod(int64_t a, int64_t m) {
     const int64_t r = a % m;
     return r < 0 ? r + m : r;
 }
 }  // namespace
+
+int drdy_gap_clks(int adc_period_clks) {
+    return std::clamp(adc_period_clks / 2, 1, kDrdyGapClks);
+}
 
 double default_amplitude_v(double latitude_deg) {
     return kPaperAmplitudeV * std::cos(latitude_deg * kPi / 180.0)
@@ -29,13 +34,16 @@ Plant::Plant(const PlantConfig& cfg)
       psi_rad_(cfg.heading_deg * kPi / 180.0),
       rad_per_count_(2.0 * kPi / static_cast<double>(cfg.cpr)),
       sample_sigma_v_(cfg.noise_mv * 1e-3 * std::sqrt(static_cast<double>(cfg.window_samples))),
+      bit_sigma_(cfg.noise_mv * 1e-3 * std::sqrt(static_cast<double>(cfg.window_bits))
+                 / cfg.adc_fs_v),
+      full_(std::ldexp(1.0, cfg.adc_bits - 1)),
+      mask_(cfg.adc_bits >= 32 ? 0xFFFFFFFFu : ((1u << cfg.adc_bits) - 1u)),
       max_rate_(1.0 / static_cast<double>(cfg.clks_per_count)),
+      drdy_gap_(drdy_gap_clks(cfg.adc_period_clks)),
       rng_(cfg.seed),
       commanded_(cfg.start_count),
-      angle_(cfg.start_count),
-      phase_(cfg.adc_period_clks - 1) {
+      angle_(cfg.start_count) {
     update_encoder();
-    convert();
 }
 
 void Plant::update_encoder() {
@@ -49,28 +57,91 @@ void Plant::update_encoder() {
     pins_.enc_z = (count_ == 0);
 }
 
-void Plant::convert() {
+double Plant::gyro_v() const {
     const double t = static_cast<double>(cycle_) * cfg_.seconds_per_clk;
     const double theta = angle_ * rad_per_count_;
-    double y = cfg_.bias_v + cfg_.drift_uv_s * 1e-6 * t + amplitude_v_ * std::cos(theta - psi_rad_);
-    if (sample_sigma_v_ > 0.0) y += sample_sigma_v_ * normal_(rng_);
-    const double full = std::ldexp(1.0, cfg_.adc_bits - 1);
-    double c = std::nearbyint(y / cfg_.adc_fs_v * full);
-    c = std::clamp(c, -full, full - 1.0);
-    code_ = static_cast<int32_t>(c);
-    const uint32_t mask = cfg_.adc_bits >= 32 ? 0xFFFFFFFFu : ((1u << cfg_.adc_bits) - 1u);
-    pins_.adc_data = static_cast<uint32_t>(code_) & mask;
+    return cfg_.bias_v + cfg_.drift_uv_s * 1e-6 * t + amplitude_v_ * std::cos(theta - psi_rad_);
 }
 
-void Plant::clock(bool step, bool dir) {
+void Plant::convert() {
+    double y = gyro_v();
+    if (sample_sigma_v_ > 0.0) y += sample_sigma_v_ * normal_(rng_);
+    const double c = std::nearbyint(y / cfg_.adc_fs_v * full_);
+    const double clamped = std::clamp(c, -full_, full_ - 1.0);
+    if (clamped != c) ++stats_.clipped;
+    code_ = static_cast<int32_t>(clamped);
+}
+
+void Plant::spi_clock(const CoreOutputs& in) {
+    // The slave: cs_n falling loads the word, each rising sclk puts the next bit out.
+    const bool cs_fall = !in.adc_cs_n && last_cs_n_;
+    const bool sclk_rise = in.adc_sclk && !last_sclk_;
+    last_cs_n_ = in.adc_cs_n;
+    last_sclk_ = in.adc_sclk;
+    if (in.adc_cs_n) {
+        pins_.adc_miso = false;
+    } else {
+        if (cs_fall) {
+            shift_ = static_cast<uint32_t>(code_) & mask_;
+            shift_id_ = word_id_;
+            sclk_rises_ = 0;
+            pins_.adc_miso = (shift_ >> (cfg_.adc_bits - 1)) & 1u;
+        }
+        if (sclk_rise) {
+            ++sclk_rises_;
+            if (sclk_rises_ == 1) {
+                ++stats_.reads;
+                if (shift_id_ == word_id_ && word_id_ != 0) {
+                    word_read_ = true;
+                    pins_.adc_drdy_n = true;
+                }
+            }
+            const int bit = cfg_.adc_bits - sclk_rises_;
+            pins_.adc_miso = bit >= 0 && ((shift_ >> bit) & 1u);
+        }
+    }
+
+    // The converter: a word every adc_period_clks clocks.
+    phase_ = (phase_ + 1 == cfg_.adc_period_clks) ? 0 : phase_ + 1;
+    if (phase_ == cfg_.adc_period_clks - drdy_gap_) pins_.adc_drdy_n = true;
+    if (phase_ == 0) {
+        if (word_id_ != 0 && !word_read_) ++stats_.overruns;
+        convert();
+        ++word_id_;
+        ++stats_.conversions;
+        word_read_ = false;
+        pins_.adc_drdy_n = false;
+    }
+}
+
+void Plant::sd_clock(const CoreOutputs& in) {
+    const bool rise = in.sd_mclk && !last_mclk_;
+    last_mclk_ = in.sd_mclk;
+    if (!rise) return;
+    double x = gyro_v() / cfg_.adc_fs_v;
+    if (bit_sigma_ > 0.0) x += bit_sigma_ * normal_(rng_);
+    const double clamped = std::clamp(x, -1.0, 1.0);
+    if (clamped != x) ++stats_.clipped;
+    sd_x_ = clamped;
+    code_ = static_cast<int32_t>(std::clamp(std::nearbyint(sd_x_ * full_), -full_, full_ - 1.0));
+    const double v = s2_ >= 0.0 ? 1.0 : -1.0;
+    pins_.sd_data = v > 0.0;
+    const double s1 = s1_;
+    s1_ += sd_x_ - v;
+    s2_ += s1 - 2.0 * v;
+    ++stats_.modulator_clocks;
+    if (pins_.sd_data) ++stats_.ones;
+}
+
+void Plant::clock(const CoreOutputs& in) {
     ++cycle_;
-    if (step && !last_step_) {
+    if (in.step && !last_step_) {
         ++steps_;
         double move = cfg_.counts_per_step;
         if (cfg_.step_error_counts > 0.0) move += cfg_.step_error_counts * normal_(rng_);
-        commanded_ += dir ? move : -move;
+        commanded_ += in.dir ? move : -move;
     }
-    last_step_ = step;
+    last_step_ = in.step;
 
     if (angle_ != commanded_) {
         const double delta = std::clamp(commanded_ - angle_, -max_rate_, max_rate_);
@@ -78,9 +149,8 @@ void Plant::clock(bool step, bool dir) {
         update_encoder();
     }
 
-    phase_ = (phase_ + 1 == cfg_.adc_period_clks) ? 0 : phase_ + 1;
-    if (phase_ == cfg_.adc_period_clks - 1) convert();
-    pins_.adc_drdy = phase_ < cfg_.adc_period_clks / 2;
+    if (cfg_.adc == AdcKind::kSpi) spi_clock(in);
+    else sd_clock(in);
 }
 
 }  // namespace nsfpga

@@ -1,8 +1,9 @@
-// The instrument around the FPGA: turntable, encoder, gyro and parallel ADC.
+// The instrument around the FPGA: turntable, encoder, gyro and its ADC (an SPI ADC or a
+// sigma-delta modulator).
 //
 // One call of Plant::clock() is one period of the core's clk. The plant reads the core's
-// step/dir outputs sampled at that rising edge and produces the encoder and ADC inputs the
-// core sees at the next one.
+// outputs sampled at that rising edge (step/dir, the SPI ADC's sclk/cs_n, the modulator
+// clock) and produces the encoder and ADC inputs the core sees at the next one.
 //
 // Turntable: each rising edge of step moves the commanded position by counts_per_step
 // encoder counts (forward if dir = 1) plus a normal indexing error (sigma
@@ -11,17 +12,39 @@
 // that.
 // Encoder: count = floor(angle) mod CPR; {A,B} from the position mod 4 with the forward
 // sequence 00, 10, 11, 01; Z high while count == 0.
-// Gyro: y = R + drift * t + A cos(theta - psi) + noise, theta the true angle in radians,
-// t = cycles * seconds_per_clk; each ADC sample gets white noise of sigma
-// noise_mv * sqrt(window_samples) so that a window mean has the real 0.5 s window's noise.
-// ADC: a conversion every adc_period_clks clocks; data = round(y / FS * 2^(DW-1)) clamped
-// to sDW, changed one clock before drdy rises; drdy high for the first half of the period.
+// Gyro: y = R + drift * t + A cos(theta - psi) (+ noise), theta the true angle in radians,
+// t = cycles * seconds_per_clk.
+//
+// SPI ADC (adc = kSpi; 24 bits, two's complement, MSB first, SPI mode 1: CPOL = 0,
+// CPHA = 1): a conversion completes every adc_period_clks clocks, at cycles k *
+// adc_period_clks (k >= 1): the word round(y / FS * 2^(DW-1)), y with white noise of sigma
+// noise_mv * sqrt(window_samples) (so a window mean has the real 0.5 s window's noise),
+// clamped to [-2^(DW-1), 2^(DW-1) - 1], is latched and drdy_n goes low. drdy_n goes high
+// at the first rising edge of sclk of a read (cs_n low) of that word, or, if it was not
+// read, drdy_gap_clks(adc_period_clks) = min(4, max(1, adc_period_clks / 2)) clocks before
+// the next conversion completes; a word that no read started on by the next conversion is
+// an overrun. cs_n falling loads the latched word into the output shift register and puts
+// its MSB on miso; the i-th rising edge of sclk (i = 1..DW) while cs_n is low puts bit
+// DW - i on miso (so the MSB stays for the first sclk period), later edges put 0, and the
+// FPGA samples bit DW - i on the i-th falling edge. miso is 0 while cs_n is high. A read
+// whose cs_n fell before a conversion goes on with the older word (and does not count as a
+// read of the new one).
+//
+// Sigma-delta modulator (adc = kSigmaDelta): a 2nd-order single-bit modulator with
+// distributed feedback (CIFB, two delaying integrators, feedback gains 1 and 2), clocked by
+// the rising edges of sd_mclk: at each one, v = (s2 >= 0 ? +1 : -1) goes out on sd_data
+// (1 = +1), then s1 += x - v and s2 += s1_old - 2 v, so V = z^-2 X + (1 - z^-1)^2 E.
+// x = y / FS + n, clamped to [-1, 1], n white with sigma noise_mv * sqrt(window_bits) / FS
+// (so a window of window_bits bits has the real window's noise). The integrators are ideal
+// (stable for |x| <= 1 here, |s1| < 4).
 #pragma once
 
 #include <cstdint>
 #include <random>
 
 namespace nsfpga {
+
+enum class AdcKind { kSpi, kSigmaDelta };
 
 struct PlantConfig {
     double heading_deg = 0.0;        // psi, the truth, in the encoder frame
@@ -31,8 +54,10 @@ struct PlantConfig {
     double drift_uv_s = 0.0;
     double noise_mv = 2.1;           // sigma of one real 0.5 s window mean
     uint64_t seed = 1;
-    int window_samples = 16;         // ADC samples in one simulated window
-    int adc_period_clks = 64;
+    AdcKind adc = AdcKind::kSpi;
+    int window_samples = 16;         // SPI ADC words in one simulated window
+    int window_bits = 1024;          // modulator bits in one simulated window (sigma-delta)
+    int adc_period_clks = 256;       // SPI ADC: clocks per conversion
     double counts_per_step = 16.0;
     double step_error_counts = 0.3;
     int clks_per_count = 4;
@@ -43,43 +68,75 @@ struct PlantConfig {
     int adc_bits = 24;               // DW of the core
 };
 
+// Clocks that drdy_n goes high before a conversion completes when its word was not read.
+int drdy_gap_clks(int adc_period_clks);
+
 // Default gyro amplitude: the paper scenario's 3.23 V at 45 deg, scaled by cos(latitude).
 double default_amplitude_v(double latitude_deg);
 
+// What the core drives into the plant (its outputs just after a rising edge of clk).
+struct CoreOutputs {
+    bool step = false;
+    bool dir = false;
+    bool adc_sclk = false;
+    bool adc_cs_n = true;
+    bool sd_mclk = false;
+};
+
+// What the plant drives into the core.
 struct PlantPins {
     bool enc_a = false;
     bool enc_b = false;
     bool enc_z = false;
-    bool adc_drdy = false;
-    uint32_t adc_data = 0;           // DW-bit two's complement, upper bits zero
+    bool adc_drdy_n = true;
+    bool adc_miso = false;
+    bool sd_data = false;
+};
+
+struct AdcStats {
+    uint64_t conversions = 0;        // SPI: words latched
+    uint64_t reads = 0;              // SPI: reads started (cs_n low and a rising sclk)
+    uint64_t overruns = 0;           // SPI: words no read started on before the next one
+    uint64_t clipped = 0;            // SPI: words clamped to a clip code; SD: inputs clamped
+    uint64_t modulator_clocks = 0;   // SD: rising edges of sd_mclk
+    uint64_t ones = 0;               // SD: bits that were 1
 };
 
 class Plant {
 public:
     explicit Plant(const PlantConfig& cfg);
 
-    // Advance one clock; step and dir are the core's outputs at this rising edge.
-    void clock(bool step, bool dir);
+    // Advance one clock; `in` are the core's outputs at this rising edge.
+    void clock(const CoreOutputs& in);
 
     const PlantPins& pins() const { return pins_; }
+    const AdcStats& stats() const { return stats_; }
     uint64_t cycle() const { return cycle_; }
     double angle_counts() const { return angle_; }
     double commanded_counts() const { return commanded_; }
     int64_t count() const { return count_; }
-    int32_t adc_code() const { return code_; }
+    int32_t adc_code() const { return code_; }   // SPI: the latched word; SD: x in codes
+    double sd_input() const { return sd_x_; }    // SD: the last modulator input x
     double amplitude_v() const { return amplitude_v_; }
     uint64_t steps() const { return steps_; }
 
 private:
     void update_encoder();
+    double gyro_v() const;
     void convert();
+    void spi_clock(const CoreOutputs& in);
+    void sd_clock(const CoreOutputs& in);
 
     PlantConfig cfg_;
     double amplitude_v_;
     double psi_rad_;
     double rad_per_count_;
-    double sample_sigma_v_;
+    double sample_sigma_v_;          // SPI: noise per word
+    double bit_sigma_;               // SD: noise per modulator input, in parts of FS
+    double full_;                    // 2^(DW-1)
+    uint32_t mask_;                  // DW ones
     double max_rate_;                // counts per clock
+    int drdy_gap_;
     std::mt19937_64 rng_;
     std::normal_distribution<double> normal_{0.0, 1.0};
 
@@ -89,8 +146,25 @@ private:
     double commanded_;
     double angle_;
     int64_t count_ = 0;
-    int phase_;                      // ADC period phase, 0 = drdy rises
-    int32_t code_ = 0;
+
+    // SPI ADC
+    int phase_ = 0;                  // clocks since the last conversion completed
+    int32_t code_ = 0;               // the latched word
+    uint64_t word_id_ = 0;           // conversions so far; 0: nothing latched yet
+    bool word_read_ = false;         // a read started on the latched word
+    uint32_t shift_ = 0;             // the word being read out
+    uint64_t shift_id_ = 0;          // the conversion it came from
+    int sclk_rises_ = 0;             // rising sclk edges since cs_n fell
+    bool last_sclk_ = false;
+    bool last_cs_n_ = true;
+
+    // Sigma-delta modulator
+    bool last_mclk_ = false;
+    double s1_ = 0.0;
+    double s2_ = 0.0;
+    double sd_x_ = 0.0;
+
+    AdcStats stats_;
     PlantPins pins_;
 };
 

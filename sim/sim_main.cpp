@@ -32,6 +32,9 @@
 #ifndef NSFPGA_DW
 #define NSFPGA_DW 24
 #endif
+#ifndef NSFPGA_ADC_FRONTEND
+#define NSFPGA_ADC_FRONTEND 0  // the core's -GADC_FRONTEND: 0 SPI ADC, 1 sigma-delta
+#endif
 
 namespace {
 
@@ -63,8 +66,11 @@ const char kUsage[] =
     "  --drift-uv-s X         linear drift, uV per simulated second (default 0)\n"
     "  --noise-mv X           noise sigma of one real 0.5 s window mean (default 2.1)\n"
     "  --seed N               random seed (default 1)\n"
-    "  --window-samples N     ADC samples in one simulated window (default 16)\n"
-    "  --adc-period-clks N    clocks per ADC conversion, >= 2 (default 64)\n"
+    "  --adc spi|sd           gyro ADC: SPI ADC or sigma-delta modulator (default: the one\n"
+    "                         the core is built for, ADC_FRONTEND)\n"
+    "  --window-samples N     SPI ADC words in one simulated window (default 16)\n"
+    "  --window-bits N        modulator bits in one simulated window, sd only (default 1024)\n"
+    "  --adc-period-clks N    clocks per SPI ADC conversion, >= 2 (default 256)\n"
     "  --counts-per-step X    encoder counts per step pulse (default 16)\n"
     "  --step-error-counts X  sigma of the indexing error per step (default 0.3)\n"
     "  --clks-per-count N     the table moves at most 1 count per N clocks (default 4)\n"
@@ -74,7 +80,9 @@ const char kUsage[] =
     "  --cpr N                encoder counts per revolution (default 460800)\n"
     "  --max-cycles N         exit after N clocks (default: no limit)\n"
     "  --report-cps           print simulated clocks per second to stderr on exit\n"
-    "  --trace-every N        print the plant state to stderr every N clocks\n"
+    "  --trace-every N        print the plant state to stderr every N clocks:\n"
+    "                         T cycle step dir commanded angle count A B Z drdy_n code\n"
+    "                           cs_n sclk miso sd_mclk sd_data sd_x\n"
     "  --no-stdin             do not watch stdin for EOF\n"
     "  --no-idle              never sleep while the core is idle (benchmarks)\n"
     "  --help                 this text\n";
@@ -120,6 +128,7 @@ void require(bool ok, const std::string& msg) {
 Options parse(int argc, char** argv) {
     Options o;
     nsfpga::PlantConfig& p = o.plant;
+    p.adc = NSFPGA_ADC_FRONTEND == 1 ? nsfpga::AdcKind::kSigmaDelta : nsfpga::AdcKind::kSpi;
     bool amplitude_given = false;
     for (int i = 1; i < argc; ++i) {
         std::string arg = argv[i];
@@ -170,6 +179,13 @@ Options parse(int argc, char** argv) {
             require(p.noise_mv >= 0.0, "--noise-mv must be >= 0");
         } else if (name == "seed") {
             p.seed = to_u64(name, val());
+        } else if (name == "adc") {
+            const std::string v = val();
+            if (v == "spi") p.adc = nsfpga::AdcKind::kSpi;
+            else if (v == "sd") p.adc = nsfpga::AdcKind::kSigmaDelta;
+            else bad("--adc: 'spi' or 'sd', not '" + v + "'");
+        } else if (name == "window-bits") {
+            p.window_bits = static_cast<int>(to_int(name, val(), 1, 1 << 30));
         } else if (name == "window-samples") {
             p.window_samples = static_cast<int>(to_int(name, val(), 1, 1 << 20));
         } else if (name == "adc-period-clks") {
@@ -231,6 +247,10 @@ std::string num(double v) {
     return buf;
 }
 
+const char* adc_name(nsfpga::AdcKind k) {
+    return k == nsfpga::AdcKind::kSigmaDelta ? "sd" : "spi";
+}
+
 void print_startup(const std::string& pty, const Options& o) {
     const nsfpga::PlantConfig& p = o.plant;
     double heading = std::fmod(p.heading_deg, 360.0);
@@ -247,12 +267,15 @@ void print_startup(const std::string& pty, const Options& o) {
     add("noise_mv", num(p.noise_mv));
     add("drift_uv_s", num(p.drift_uv_s));
     add("seed", std::to_string(p.seed));
+    add("adc", json_string(adc_name(p.adc)));
     add("cpr", std::to_string(p.cpr));
     add("clks_per_bit", std::to_string(NSFPGA_CLKS_PER_BIT));
     add("adc_fs_v", num(p.adc_fs_v));
     add("adc_bits", std::to_string(p.adc_bits));
     add("window_samples", std::to_string(p.window_samples));
+    add("window_bits", std::to_string(p.window_bits));
     add("adc_period_clks", std::to_string(p.adc_period_clks));
+    add("adc_drdy_gap_clks", std::to_string(nsfpga::drdy_gap_clks(p.adc_period_clks)));
     add("counts_per_step", num(p.counts_per_step));
     add("step_error_counts", num(p.step_error_counts));
     add("clks_per_count", std::to_string(p.clks_per_count));
@@ -302,6 +325,10 @@ int main(int argc, char** argv) {
         return 1;
     }
 
+    const bool built_sd = NSFPGA_ADC_FRONTEND == 1;
+    if ((opt.plant.adc == nsfpga::AdcKind::kSigmaDelta) != built_sd)
+        std::fprintf(stderr, "nsfpga-sim: warning: --adc %s, but the core is built with "
+                     "ADC_FRONTEND=%d\n", adc_name(opt.plant.adc), NSFPGA_ADC_FRONTEND);
     nsfpga::Plant plant(opt.plant);
     nsfpga::UartTx host_to_core(NSFPGA_CLKS_PER_BIT);
     nsfpga::UartRx core_to_host(NSFPGA_CLKS_PER_BIT);
@@ -319,8 +346,9 @@ int main(int argc, char** argv) {
         top->enc_a = pins.enc_a;
         top->enc_b = pins.enc_b;
         top->enc_z = pins.enc_z;
-        top->adc_drdy = pins.adc_drdy;
-        top->adc_data = pins.adc_data;
+        top->adc_drdy_n = pins.adc_drdy_n;
+        top->adc_miso = pins.adc_miso;
+        top->sd_data = pins.sd_data;
         top->uart_rx = rx;
     };
 
@@ -341,7 +369,13 @@ int main(int argc, char** argv) {
         ctx->timeInc(1);
         const bool busy = top->led_busy;
         const bool tx_line = top->uart_tx;
-        plant.clock(top->step, top->dir);
+        nsfpga::CoreOutputs out;
+        out.step = top->step;
+        out.dir = top->dir;
+        out.adc_sclk = top->adc_sclk;
+        out.adc_cs_n = top->adc_cs_n;
+        out.sd_mclk = top->sd_mclk;
+        plant.clock(out);
         const uint64_t cyc = plant.cycle();
         const bool in_reset = cyc <= kResetClks;
 
@@ -356,11 +390,14 @@ int main(int argc, char** argv) {
 
         if (opt.trace_every && cyc % opt.trace_every == 0) {
             const nsfpga::PlantPins& p = plant.pins();
-            std::fprintf(stderr, "T %llu %d %d %.6f %.6f %lld %d %d %d %d %d\n",
-                         static_cast<unsigned long long>(cyc), int(top->step), int(top->dir),
+            std::fprintf(stderr,
+                         "T %llu %d %d %.6f %.6f %lld %d %d %d %d %d %d %d %d %d %d %.12g\n",
+                         static_cast<unsigned long long>(cyc), int(out.step), int(out.dir),
                          plant.commanded_counts(), plant.angle_counts(),
                          static_cast<long long>(plant.count()), int(p.enc_a), int(p.enc_b),
-                         int(p.enc_z), int(p.adc_drdy), plant.adc_code());
+                         int(p.enc_z), int(p.adc_drdy_n), plant.adc_code(), int(out.adc_cs_n),
+                         int(out.adc_sclk), int(p.adc_miso), int(out.sd_mclk), int(p.sd_data),
+                         plant.sd_input());
         }
 
         if ((cyc & kServiceMask) != 0) continue;
@@ -387,6 +424,18 @@ int main(int argc, char** argv) {
     }
 
     top->final();
+    const nsfpga::AdcStats& st = plant.stats();
+    if (opt.plant.adc == nsfpga::AdcKind::kSpi)
+        std::fprintf(stderr, "nsfpga-sim: adc spi: %llu conversions, %llu reads, %llu overruns, "
+                     "%llu clipped\n", static_cast<unsigned long long>(st.conversions),
+                     static_cast<unsigned long long>(st.reads),
+                     static_cast<unsigned long long>(st.overruns),
+                     static_cast<unsigned long long>(st.clipped));
+    else
+        std::fprintf(stderr, "nsfpga-sim: adc sd: %llu modulator clocks, %llu ones, "
+                     "%llu clipped\n", static_cast<unsigned long long>(st.modulator_clocks),
+                     static_cast<unsigned long long>(st.ones),
+                     static_cast<unsigned long long>(st.clipped));
     if (core_to_host.framing_errors())
         std::fprintf(stderr, "nsfpga-sim: %llu framing errors on uart_tx\n",
                      static_cast<unsigned long long>(core_to_host.framing_errors()));

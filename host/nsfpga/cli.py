@@ -193,6 +193,13 @@ def build_parser() -> argparse.ArgumentParser:
         ">= 0 (default: %(default)s)",
     )
     seek.add_argument(
+        "--sim-adc",
+        choices=("spi", "sd"),
+        default="spi",
+        help="simulated instrument: gyro ADC front end built into the core, 'spi' (24-bit SPI "
+        "ADC) or 'sd' (sigma-delta modulator + CIC decimator) (default: %(default)s)",
+    )
+    seek.add_argument(
         "--quiet", action="store_true", help="no progress lines on stderr (only the report)"
     )
     seek.add_argument(

@@ -38,14 +38,20 @@ class DeviceInfo:
 
 @dataclass(frozen=True)
 class Record:
-    """One position: the window of samples taken there."""
+    """One position: the window of samples taken there (see docs/register-map.md)."""
 
     index: int
     flags: int
-    encoder: int
+    encoder: int  # count at the window centre
+    spread: int  # max - min of the count over the window
     n: int
     sum_y: int
     sum_y2: int
+    y_min: int
+    y_max: int
+    saturated: int
+    out_of_range: int
+    tstamp: int  # sample counter at the window's first sample
 
 
 @dataclass(frozen=True)
@@ -151,16 +157,19 @@ class Device:
     def status(self) -> int:
         return self.read_reg("STATUS")
 
-    def pop_record(self, sum_width: int) -> Record | None:
+    def pop_record(self) -> Record | None:
         """The oldest record, removed from the FIFO; None when the FIFO is empty."""
-        words = self.read(A["REC_LEVEL"], A["REC_7"] - A["REC_LEVEL"] + 1)
+        last = A[f"REC_{regmap.RECORD_WORDS - 1}"]
+        words = self.read(A["REC_LEVEL"], last - A["REC_LEVEL"] + 1)
         if words[0] == 0:
             return None
         rec = words[A["REC_0"] - A["REC_LEVEL"]:]
         index = rec[0] >> 16
         record = Record(
-            index=index, flags=rec[0] & 0xFFFF, encoder=rec[1], n=rec[2],
-            sum_y=_signed(_join(rec[3:5]), 64), sum_y2=_join(rec[5:8]),
+            index=index, flags=rec[0] & 0xFFFF, encoder=rec[1], spread=rec[2], n=rec[3],
+            sum_y=_signed(_join(rec[4:6]), 64), sum_y2=_join(rec[6:9]),
+            y_min=_signed(rec[9], 32), y_max=_signed(rec[10], 32),
+            saturated=rec[11], out_of_range=rec[12], tstamp=_join(rec[13:15]),
         )
         self.write_reg("REC_POP", index)
         return record

@@ -7,8 +7,8 @@ File format (``# nsfpga records v1``)::
     # cpr=460800
     # adc_fs_v=10.0
     # ...more # key=value metadata...
-    index,encoder,gyro_v,t_s,n,sum_y,sum_y2,flags
-    0,0,3.1234,0.51,1000,123456789,987654321,0
+    index,encoder,gyro_v,t_s,n,sum_y,sum_y2,flags,spread,y_min,y_max,saturated,out_of_range,tstamp
+    0,0,3.1234,0.51,1000,123456789,987654321,0,0,1012,1087,0,0,52
     ...
     # status=complete
 
@@ -35,7 +35,8 @@ import platformdirs
 from nsfpga.errors import InputError
 
 FORMAT_LINE = "# nsfpga records v1"
-COLUMNS = ("index", "encoder", "gyro_v", "t_s", "n", "sum_y", "sum_y2", "flags")
+COLUMNS = ("index", "encoder", "gyro_v", "t_s", "n", "sum_y", "sum_y2", "flags", "spread",
+           "y_min", "y_max", "saturated", "out_of_range", "tstamp")
 DEFAULT_CPR = 460_800
 DEFAULT_ADC_BITS = 24
 REQUIRED_COLUMNS = ("encoder", "gyro_v")
@@ -158,12 +159,22 @@ class RecordWriter:
         sum_y2: int,
         flags: int = 0,
         t_s: float | None = None,
+        *,
+        spread: int | None = None,
+        y_min: int | None = None,
+        y_max: int | None = None,
+        saturated: int | None = None,
+        out_of_range: int | None = None,
+        tstamp: int | None = None,
     ) -> None:
         """Append one position's record and flush it to disk.
 
         index: position index; encoder: count at the window; n, sum_y, sum_y2: the window's
         sample count, sum and sum of squares (ADC LSBs); flags: the record's flag bits;
-        t_s: seconds since the start of the seek (default: time since the writer opened).
+        t_s: seconds since the start of the seek (default: time since the writer opened);
+        spread: encoder count spread over the window; y_min, y_max: extreme samples (LSBs);
+        saturated, out_of_range: flagged sample counts; tstamp: the window's first sample
+        number. Fields not given are left empty.
         """
         n = int(n)
         sum_y = int(sum_y)
@@ -178,6 +189,8 @@ class RecordWriter:
             str(sum_y),
             str(int(sum_y2)),
             str(int(flags)),
+            *("" if v is None else str(int(v))
+              for v in (spread, y_min, y_max, saturated, out_of_range, tstamp)),
         )
         self._emit(",".join(row) + "\n")
         self.rows_written += 1

@@ -13,8 +13,8 @@ from pathlib import Path
 
 ID_MAGIC = 0x4E534647  # "NSFG"
 VERSION = 0x00010000  # major.minor in the upper and lower half-words
-NREGS = 64
-RECORD_WORDS = 8
+NREGS = 128
+RECORD_WORDS = 15
 
 
 @dataclass(frozen=True)
@@ -50,6 +50,8 @@ REGISTERS: tuple[Register, ...] = (
     Register("ENC_COUNT", 0x0B, "ro", "Live encoder count"),
     Register("ENC_ILLEGAL", 0x0C, "ro", "Illegal encoder transitions since reset"),
     Register("ADC_LAST", 0x0D, "ro", "Last ADC sample, sign-extended"),
+    Register("ENC_INDEX_ERR", 0x0E, "ro", "Index checks that found a wrong count, since reset"),
+    Register("ADC_OVERRUNS", 0x0F, "ro", "ADC conversions missed (SPI front end), since reset"),
     Register("NPOS", 0x10, "rw", "Positions per seek, 1 .. 4096"),
     Register("STEP_INT", 0x11, "rw", "Position step in encoder counts, integer part (CPR / n)"),
     Register("STEP_FRAC", 0x12, "rw", "Position step, fractional part in 2^-32 counts"),
@@ -58,16 +60,12 @@ REGISTERS: tuple[Register, ...] = (
     Register("STEP_HALF", 0x15, "rw", "Stepper pulse high and low time, clocks"),
     Register("STABLE_CLKS", 0x16, "rw", "Clocks without encoder change that mean in position"),
     Register("INDEX_TIMEOUT", 0x17, "rw", "Clocks allowed to reach a position, 0 = none"),
-    Register("REC_LEVEL", 0x20, "ro", "Records waiting in the FIFO"),
+    Register("ENC_FILTER", 0x18, "rw",
+             "Encoder glitch filter: A, B, Z must hold a new level this many clocks"),
+    Register("ENC_HOME_VALUE", 0x19, "rw", "Count given to the index position by homing"),
+    Register("ADC_LIMIT", 0x1A, "rw",
+             "Out-of-range threshold: samples with |y| > ADC_LIMIT are counted"),
     Register("REC_POP", 0x21, "wo", "Write the head record's index to remove it"),
-    Register("REC_0", 0x28, "ro", "Head record: [31:16] index, [15:0] flags"),
-    Register("REC_1", 0x29, "ro", "Head record: encoder count at the window start"),
-    Register("REC_2", 0x2A, "ro", "Head record: samples N"),
-    Register("REC_3", 0x2B, "ro", "Head record: sum y [31:0]"),
-    Register("REC_4", 0x2C, "ro", "Head record: sum y [63:32] (sign-extended)"),
-    Register("REC_5", 0x2D, "ro", "Head record: sum y^2 [31:0]"),
-    Register("REC_6", 0x2E, "ro", "Head record: sum y^2 [63:32]"),
-    Register("REC_7", 0x2F, "ro", "Head record: sum y^2 [95:64]"),
     Register("ACC_X0", 0x30, "ro", "Sum X [31:0] (K 2^G sum S cos theta)"),
     Register("ACC_X1", 0x31, "ro", "Sum X [63:32]"),
     Register("ACC_X2", 0x32, "ro", "Sum X [95:64] (sign-extended)"),
@@ -79,12 +77,29 @@ REGISTERS: tuple[Register, ...] = (
     Register("MAG0", 0x38, "ro", "K |(X, Y)| [31:0]"),
     Register("MAG1", 0x39, "ro", "K |(X, Y)| [63:32]"),
     Register("MAG2", 0x3A, "ro", "K |(X, Y)| [95:64]"),
+    Register("REC_LEVEL", 0x40, "ro", "Records waiting in the FIFO"),
+    Register("REC_0", 0x41, "ro", "Head record: [31:16] index, [15:0] flags"),
+    Register("REC_1", 0x42, "ro", "Head record: encoder count at the window centre"),
+    Register("REC_2", 0x43, "ro", "Head record: encoder spread (max - min) over the window"),
+    Register("REC_3", 0x44, "ro", "Head record: samples N"),
+    Register("REC_4", 0x45, "ro", "Head record: sum y [31:0]"),
+    Register("REC_5", 0x46, "ro", "Head record: sum y [63:32] (sign-extended)"),
+    Register("REC_6", 0x47, "ro", "Head record: sum y^2 [31:0]"),
+    Register("REC_7", 0x48, "ro", "Head record: sum y^2 [63:32]"),
+    Register("REC_8", 0x49, "ro", "Head record: sum y^2 [95:64]"),
+    Register("REC_9", 0x4A, "ro", "Head record: smallest sample (sign-extended)"),
+    Register("REC_10", 0x4B, "ro", "Head record: largest sample (sign-extended)"),
+    Register("REC_11", 0x4C, "ro", "Head record: saturated samples"),
+    Register("REC_12", 0x4D, "ro", "Head record: out-of-range samples (|y| > ADC_LIMIT)"),
+    Register("REC_13", 0x4E, "ro", "Head record: time stamp (sample counter) [31:0]"),
+    Register("REC_14", 0x4F, "ro", "Head record: time stamp [63:32]"),
 )
 
 BITS: tuple[Bit, ...] = (
     Bit("CTRL", "START", 0, "Start a seek from the current position (clears the accumulator)"),
     Bit("CTRL", "ABORT", 1, "Stop the seek"),
     Bit("CTRL", "FIFO_CLEAR", 2, "Empty the record FIFO"),
+    Bit("CTRL", "HOME", 3, "Arm homing: the next index sets the count to ENC_HOME_VALUE"),
     Bit("STATUS", "BUSY", 0, "A seek is running"),
     Bit("STATUS", "DONE", 1, "The last seek ended (for any reason)"),
     Bit("STATUS", "TIMEOUT", 2, "The last seek stopped: a position was not reached in time"),
@@ -92,8 +107,13 @@ BITS: tuple[Bit, ...] = (
     Bit("STATUS", "HEADING_VALID", 4, "HEADING and MAG hold the last seek's result"),
     Bit("STATUS", "ACC_BUSY", 5, "The accumulator is working"),
     Bit("STATUS", "ACC_OVERFLOW", 6, "More records than the accumulator holds (2^PW)"),
+    Bit("STATUS", "HOMED", 7, "The encoder count has been set by an index since HOME"),
     Bit("REC_0", "FLAG_MOVED", 0, "Record flag: the encoder changed during the window"),
     Bit("REC_0", "FLAG_ILLEGAL", 1, "Record flag: an illegal encoder transition at this position"),
+    Bit("REC_0", "FLAG_INDEX_ERR", 2, "Record flag: an index check failed at this position"),
+    Bit("REC_0", "FLAG_OVERRUN", 3, "Record flag: an ADC conversion was missed at this position"),
+    Bit("REC_0", "FLAG_SATURATED", 4, "Record flag: saturated samples in the window"),
+    Bit("REC_0", "FLAG_OUT_OF_RANGE", 5, "Record flag: samples beyond ADC_LIMIT in the window"),
 )
 
 ADDR: dict[str, int] = {r.name: r.addr for r in REGISTERS}
@@ -152,9 +172,10 @@ def markdown() -> str:
         "",
         "## Records",
         "",
-        "REC_0 .. REC_7 show the oldest record in the FIFO without removing it; writing its",
+        "REC_0 .. REC_14 show the oldest record in the FIFO without removing it; writing its",
         "index to REC_POP removes it (only if the index matches, so a retried write is harmless).",
-        "Reading REC_LEVEL first tells whether a record is there.",
+        "REC_LEVEL, just before them, tells whether a record is there: one READ of 16 words",
+        "from REC_LEVEL fetches the level and the whole record.",
         "",
     ]
     return "\n".join(out)

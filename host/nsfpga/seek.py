@@ -32,6 +32,18 @@ STATUS_HEADING_VALID = regmap.bit("STATUS", "HEADING_VALID")
 CTRL_START = regmap.bit("CTRL", "START")
 CTRL_ABORT = regmap.bit("CTRL", "ABORT")
 CTRL_FIFO_CLEAR = regmap.bit("CTRL", "FIFO_CLEAR")
+ENC_FILTER_S = 100e-9  # encoder glitch filter on the real instrument
+
+
+FLAG_NAMES = {regmap.bit("REC_0", b.name): b.name.removeprefix("FLAG_").lower()
+              for b in regmap.BITS if b.register == "REC_0"}
+
+
+def describe_flags(flags: int) -> str:
+    """A record's flag bits by name, e.g. 'moved,saturated'."""
+    names = [name for mask, name in FLAG_NAMES.items() if flags & mask]
+    rest = flags & ~sum(FLAG_NAMES)
+    return ",".join(names + ([f"0x{rest:x}"] if rest else []))
 
 
 @dataclass(frozen=True)
@@ -44,6 +56,8 @@ class Timing:
     stable_clks: int
     index_timeout_clks: int
     position_wall_s: float  # how long the host waits for one record before giving up
+    enc_filter_clks: int = 0
+    adc_limit: int = 0  # 0: no out-of-range check (the limit is full scale)
 
 
 @dataclass
@@ -74,6 +88,8 @@ def configure(dev: Device, info: DeviceInfo, positions: int, timing: Timing) -> 
         ("STEP_HALF", timing.step_half_clks),
         ("STABLE_CLKS", timing.stable_clks),
         ("INDEX_TIMEOUT", timing.index_timeout_clks),
+        ("ENC_FILTER", timing.enc_filter_clks),
+        ("ADC_LIMIT", timing.adc_limit or 2 ** (info.sample_width - 1) - 1),
     ):
         dev.write_reg(name, value)
         if dev.read_reg(name) != value:
@@ -89,7 +105,7 @@ def run_seek(dev: Device, info: DeviceInfo, positions: int, timing: Timing,
     last = time.monotonic()
     try:
         while len(result.records) < positions:
-            rec = dev.pop_record(info.sum_width)
+            rec = dev.pop_record()
             if rec is None:
                 status = dev.status()
                 if status & (STATUS_TIMEOUT | STATUS_ABORTED):
@@ -108,10 +124,14 @@ def run_seek(dev: Device, info: DeviceInfo, positions: int, timing: Timing,
                 result.reason = f"record {rec.index} arrived where {len(result.records)} was due"
                 return result
             result.records.append(rec)
-            writer.write(rec.index, rec.encoder, rec.n, rec.sum_y, rec.sum_y2, rec.flags)
+            writer.write(rec.index, rec.encoder, rec.n, rec.sum_y, rec.sum_y2, rec.flags,
+                         spread=rec.spread, y_min=rec.y_min, y_max=rec.y_max,
+                         saturated=rec.saturated, out_of_range=rec.out_of_range,
+                         tstamp=rec.tstamp)
             volts = rec.sum_y / rec.n * info.lsb_v if rec.n else math.nan
-            progress(f"position {rec.index + 1:4d}/{positions}  encoder {rec.encoder:7d}  "
-                     f"gyro {volts:+.6f} V" + (f"  flags 0x{rec.flags:x}" if rec.flags else ""))
+            progress(f"position {rec.index + 1:4d}/{positions}  encoder {rec.encoder:7d}"
+                     f" (spread {rec.spread})  gyro {volts:+.6f} V"
+                     + (f"  flags {describe_flags(rec.flags)}" if rec.flags else ""))
         deadline = time.monotonic() + 2.0
         while not dev.status() & STATUS_HEADING_VALID:
             if time.monotonic() > deadline:
@@ -147,6 +167,7 @@ def evaluate(result: SeekResult, info: DeviceInfo) -> dict[str, Any]:
         out["onchip_minus_host_arcsec"] = wrap_deg_diff(result.onchip_heading_deg,
                                                         host_formula) * 3600.0
     out["flagged_positions"] = sum(1 for r in recs if r.flags)
+    out["max_spread_counts"] = max((r.spread for r in recs), default=0)
     return out
 
 
@@ -161,6 +182,7 @@ def _sim_timing(profile: Any, info: DeviceInfo, positions: int) -> Timing:
         stable_clks=profile.stable_clks,
         index_timeout_clks=4 * move + 10 * profile.stable_clks + 10_000,
         position_wall_s=30.0,
+        enc_filter_clks=2,
     )
 
 
@@ -173,6 +195,7 @@ def _serial_timing(args: argparse.Namespace, info: DeviceInfo) -> Timing:
         stable_clks=max(1, min(0xFFFF, round(1e-3 * clk))),
         index_timeout_clks=min(2**32 - 1, round(args.index_timeout_s * clk)),
         position_wall_s=args.settle_s + args.index_timeout_s + 10.0,
+        enc_filter_clks=max(1, min(255, round(ENC_FILTER_S * clk))),
     )
 
 
@@ -194,7 +217,7 @@ def run_seek_command(args: argparse.Namespace) -> int:
             from nsfpga.simulator import SimProfile, SimulatedInstrument
 
             source = "sim"
-            profile = SimProfile()
+            profile = SimProfile(adc_frontend=args.sim_adc)
             sim = SimulatedInstrument(
                 profile, heading_deg=args.sim_heading, latitude_deg=args.sim_latitude,
                 seed=args.sim_seed, noise_mv=args.sim_noise_mv, progress=progress,

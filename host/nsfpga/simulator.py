@@ -1,9 +1,10 @@
 """Build and start the simulated instrument: the Verilated core inside a C++ plant.
 
-The plant (``sim/``) models the turntable, encoder, gyro and ADC around ``nsfpga_top``
-and puts the core's UART on a pseudo-terminal, so the host reaches it through the same
-serial code path as a real instrument. Time is compressed: :class:`SimProfile` holds the
-compressed timing in one place.
+The plant (``sim/``) models the turntable, encoder, gyro and ADC (an SPI ADC or a
+sigma-delta modulator, :attr:`SimProfile.adc_frontend`) around ``nsfpga_top`` and puts
+the core's UART on a pseudo-terminal, so the host reaches it through the same serial code
+path as a real instrument. Time is compressed: :class:`SimProfile` holds the compressed
+timing in one place.
 """
 
 from __future__ import annotations
@@ -29,6 +30,7 @@ PAPER_SECONDS_PER_POSITION = 3.0  # the paper: indexing, settling and a 0.5 s wi
 PAPER_POSITIONS = 90
 DEFAULT_CPR = 460_800
 BINARY_NAME = "nsfpga-sim"
+ADC_FRONTENDS = {"spi": 0, "sd": 1}  # SimProfile.adc_frontend -> the core's ADC_FRONTEND
 BUILD_MESSAGE = "building the simulated instrument (once, ~1 min)..."
 
 Progress = Callable[[str], None]
@@ -39,17 +41,24 @@ class SimProfile:
     """Compressed timing of the simulated instrument (clocks and samples)."""
 
     clks_per_bit: int = 8       # UART bit time; a build option of the core
-    window_samples: int = 16    # ADC samples per window
-    adc_period_clks: int = 64   # clocks per ADC conversion
+    window_samples: int = 16    # ADC samples per window (SPI words or decimated samples)
+    adc_period_clks: int = 256  # SPI ADC: clocks per conversion (a read takes ~200)
     counts_per_step: int = 16   # encoder counts per step pulse
     clks_per_count: int = 4     # the table moves at most one count per this many clocks
     step_half_clks: int = 40    # the sequencer's step high/low time
     stable_clks: int = 64       # clocks without an encoder edge that mean in position
     settle_clks: int = 2000     # settling after in-position
+    adc_frontend: str = "spi"   # "spi" (the core's ADC_FRONTEND = 0) or "sd" (1)
+    sd_mclk_div: int = 16       # sigma-delta: clk / modulator clock (the core's SD_MCLK_DIV)
+    sd_decimation: int = 64     # sigma-delta: modulator bits per sample (the core's CIC_R)
 
     def __post_init__(self) -> None:
+        if self.adc_frontend not in ADC_FRONTENDS:
+            raise InputError(f"SimProfile.adc_frontend must be one of "
+                             f"{', '.join(ADC_FRONTENDS)}, got {self.adc_frontend!r}")
         for name in ("clks_per_bit", "window_samples", "counts_per_step", "clks_per_count",
-                     "step_half_clks", "stable_clks", "settle_clks"):
+                     "step_half_clks", "stable_clks", "settle_clks", "sd_mclk_div",
+                     "sd_decimation"):
             value = getattr(self, name)
             if not isinstance(value, int) or value < 1:
                 raise InputError(f"SimProfile.{name} must be a positive integer, got {value!r}")
@@ -58,6 +67,12 @@ class SimProfile:
         if not isinstance(self.adc_period_clks, int) or self.adc_period_clks < 2:
             raise InputError(f"SimProfile.adc_period_clks must be >= 2, got "
                              f"{self.adc_period_clks!r}")
+        if self.sd_mclk_div < 4 or self.sd_mclk_div % 2:
+            raise InputError(f"SimProfile.sd_mclk_div must be even and >= 4, got "
+                             f"{self.sd_mclk_div}")
+        if self.sd_decimation < 2 or self.sd_decimation & (self.sd_decimation - 1):
+            raise InputError(f"SimProfile.sd_decimation must be a power of two >= 2, got "
+                             f"{self.sd_decimation}")
         if 2 * self.step_half_clks < self.counts_per_step * self.clks_per_count:
             raise InputError(
                 f"SimProfile: a step period of 2 x {self.step_half_clks} clocks is shorter than "
@@ -69,9 +84,21 @@ class SimProfile:
         return 2 * self.step_half_clks
 
     @property
+    def sample_period_clks(self) -> int:
+        """Clocks per ADC sample: an SPI conversion, or R modulator clocks."""
+        if self.adc_frontend == "sd":
+            return self.sd_mclk_div * self.sd_decimation
+        return self.adc_period_clks
+
+    @property
     def window_clks(self) -> int:
         """Clocks of one acquisition window."""
-        return self.window_samples * self.adc_period_clks
+        return self.window_samples * self.sample_period_clks
+
+    @property
+    def window_bits(self) -> int:
+        """Sigma-delta: modulator bits in one window."""
+        return self.window_samples * self.sd_decimation
 
     def steps_per_position(self, positions: int = PAPER_POSITIONS, cpr: int = DEFAULT_CPR) -> int:
         """Step pulses that index the table by one position (the longest of them)."""
@@ -97,12 +124,19 @@ class SimProfile:
 
     def build_parameters(self) -> dict[str, int]:
         """Verilog parameters of the simulated core that this profile sets."""
-        return {"CLKS_PER_BIT": self.clks_per_bit}
+        params = {"CLKS_PER_BIT": self.clks_per_bit,
+                  "ADC_FRONTEND": ADC_FRONTENDS[self.adc_frontend]}
+        if self.adc_frontend == "sd":
+            params.update(SD_MCLK_DIV=self.sd_mclk_div, CIC_R=self.sd_decimation)
+        return params
 
     def plant_args(self) -> list[str]:
         """Plant command-line options that this profile sets."""
+        sd = [f"--window-bits={self.window_bits}"] if self.adc_frontend == "sd" else []
         return [
+            f"--adc={self.adc_frontend}",
             f"--window-samples={self.window_samples}",
+            *sd,
             f"--adc-period-clks={self.adc_period_clks}",
             f"--counts-per-step={self.counts_per_step}",
             f"--clks-per-count={self.clks_per_count}",
@@ -163,6 +197,7 @@ def _options(profile: SimProfile) -> list[str]:
         "--cc", "--exe", "--build", "-j", "2", "-O3", "--x-assign", "fast",
         "--x-initial", "fast", "-Wno-fatal", "--top-module", "nsfpga_top", *params,
         "-CFLAGS", f"-DNSFPGA_CLKS_PER_BIT={profile.clks_per_bit}",
+        "-CFLAGS", f"-DNSFPGA_ADC_FRONTEND={ADC_FRONTENDS[profile.adc_frontend]}",
         "-CFLAGS", "-O2", "-o", BINARY_NAME,
     ]
 
@@ -255,6 +290,26 @@ def _run_build(root: Path, profile: SimProfile, vroot: Path, work: Path) -> None
 
 # ------------------------------------------------------------------------------- launch
 
+def parse_adc_stats(stderr: str) -> dict[str, Any]:
+    """The plant's ADC statistics, from the line it prints on exit, e.g.
+    ``nsfpga-sim: adc spi: 120 conversions, 120 reads, 0 overruns, 0 clipped`` ->
+    ``{"adc": "spi", "conversions": 120, ...}``; {} when there is no such line."""
+    for line in reversed(stderr.splitlines()):
+        head, sep, rest = line.partition(": adc ")
+        if head != "nsfpga-sim" or not sep:
+            continue
+        kind, _, fields = rest.partition(": ")
+        out: dict[str, Any] = {"adc": kind}
+        try:
+            for part in fields.split(", "):
+                value, name = part.split(" ", 1)
+                out[name.replace(" ", "_")] = int(value)
+        except ValueError:
+            continue
+        return out
+    return {}
+
+
 def _finite(name: str, value: Any) -> float:
     try:
         v = float(value)
@@ -329,6 +384,7 @@ class SimulatedInstrument:
         self._log: IO[bytes] | None = None
         self._port: str | None = None
         self._truth: dict[str, Any] = {}
+        self._final_stderr = ""
 
     # -- state
     @property
@@ -354,12 +410,18 @@ class SimulatedInstrument:
         return self._proc.pid if self._proc is not None else None
 
     def stderr_text(self) -> str:
-        """What the simulator wrote to stderr so far."""
+        """What the simulator wrote to stderr so far (after :meth:`close`: all of it, with
+        the plant's ADC statistics line printed on exit)."""
         if self._log is None:
-            return ""
+            return self._final_stderr
         self._log.flush()
         self._log.seek(0)
         return self._log.read().decode(errors="replace")
+
+    def adc_stats(self) -> dict[str, Any]:
+        """The plant's ADC statistics (:func:`parse_adc_stats`); printed on exit, so {}
+        until :meth:`close`."""
+        return parse_adc_stats(self.stderr_text())
 
     # -- life cycle
     def start(self) -> SimulatedInstrument:
@@ -431,6 +493,8 @@ class SimulatedInstrument:
                     proc.wait()
             if proc.stdout is not None:
                 proc.stdout.close()
+        if self._log is not None:
+            self._final_stderr = self.stderr_text()
         self._cleanup_files()
 
     def _cleanup_files(self) -> None:

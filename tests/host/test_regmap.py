@@ -20,7 +20,9 @@ def test_addresses_unique_and_in_range() -> None:
     assert len(addrs) == len(set(addrs))
     assert all(0 <= a < regmap.NREGS for a in addrs)
     assert len({r.name for r in regmap.REGISTERS}) == len(addrs)
-    assert regmap.ADDR["REC_7"] - regmap.ADDR["REC_0"] + 1 == regmap.RECORD_WORDS
+    last = regmap.ADDR[f"REC_{regmap.RECORD_WORDS - 1}"]
+    assert last - regmap.ADDR["REC_0"] + 1 == regmap.RECORD_WORDS
+    assert regmap.ADDR["REC_0"] == regmap.ADDR["REC_LEVEL"] + 1
 
 
 def test_rtl_decodes_every_register() -> None:

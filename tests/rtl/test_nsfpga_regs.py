@@ -15,18 +15,23 @@ from nsfpga import regmap
 
 A = regmap.ADDR
 PARAMS = {"CLK_HZ": 12_345_678, "CPR": 460800, "ADC_FS_UV": 10_000_000}
-CW, DW, NW, G, ITER, PW = 19, 24, 20, 16, 30, 12
+CW, DW, NW, G, ITER, PW, FW, TSW = 19, 24, 20, 16, 30, 12, 8, 48
 SW, QW = DW + NW, 2 * DW - 1 + NW
 XW = SW + G + 2 + PW
 MW = XW + 2
 
 
-def pack_record(index: int, flags: int, count: int, n: int, s: int, sq: int) -> int:
-    """The record FIFO word, fields from the LSB: index, flags, count, n, sum, sumsq."""
-    word = index | flags << 16 | count << 32
-    word |= n << (32 + CW)
-    word |= (s & ((1 << SW) - 1)) << (32 + CW + NW)
-    word |= sq << (32 + CW + NW + SW)
+FIELDS = (("index", 16), ("flags", 16), ("count", CW), ("spread", CW), ("n", NW),
+          ("sum", SW), ("sumsq", QW), ("min", DW), ("max", DW), ("sat", NW), ("oor", NW),
+          ("tstamp", TSW))
+
+
+def pack_record(**values: int) -> int:
+    """The record FIFO word: the fields of FIELDS from the LSB up (two's complement)."""
+    word, pos = 0, 0
+    for name, width in FIELDS:
+        word |= (values[name] & ((1 << width) - 1)) << pos
+        pos += width
     return word
 
 
@@ -34,7 +39,8 @@ async def reset(dut) -> None:
     cocotb.start_soon(Clock(dut.clk, 10, unit="ns").start())
     for name in ("reg_wr", "reg_rd", "reg_addr", "reg_wdata", "seq_busy", "seq_done",
                  "seq_timeout", "seq_aborted", "pos_index", "enc_count", "enc_illegal_count",
-                 "adc_last", "rec_valid", "rec_data", "rec_level", "acc_busy",
+                 "enc_homed", "enc_index_err_count", "adc_overruns", "adc_last", "rec_valid",
+                 "rec_data", "rec_level", "acc_busy",
                  "acc_heading_valid", "acc_overflow", "acc_x", "acc_y", "acc_n", "acc_heading",
                  "acc_magnitude"):
         getattr(dut, name).value = 0
@@ -68,7 +74,7 @@ async def write(dut, addr: int, value: int) -> dict[str, int]:
     dut.reg_wr.value = 0
     await ReadOnly()
     pulses = {n: int(getattr(dut, n).value)
-              for n in ("ctl_start", "ctl_abort", "ctl_fifo_clear", "rec_pop")}
+              for n in ("ctl_start", "ctl_abort", "ctl_fifo_clear", "ctl_home", "rec_pop")}
     pulses["writable"] = writable
     await RisingEdge(dut.clk)
     return pulses
@@ -99,7 +105,7 @@ async def writable_map_matches(dut):
         assert int(dut.reg_writable.value) == expect, hex(addr)
         await RisingEdge(dut.clk)
     widths = {"NPOS": PW + 1, "STEP_INT": CW, "WINDOW_N": NW, "STEP_HALF": 16,
-              "STABLE_CLKS": 16}
+              "STABLE_CLKS": 16, "ENC_FILTER": FW, "ENC_HOME_VALUE": CW, "ADC_LIMIT": DW}
     for reg in regmap.REGISTERS:
         if reg.access != "rw":
             continue
@@ -112,10 +118,11 @@ async def writable_map_matches(dut):
 @cocotb.test()
 async def ctrl_pulses(dut):
     await reset(dut)
-    for bitname in ("START", "ABORT", "FIFO_CLEAR"):
+    for bitname in ("START", "ABORT", "FIFO_CLEAR", "HOME"):
         mask = regmap.bit("CTRL", bitname)
         pulses = await write(dut, A["CTRL"], mask)
-        key = {"START": "ctl_start", "ABORT": "ctl_abort", "FIFO_CLEAR": "ctl_fifo_clear"}
+        key = {"START": "ctl_start", "ABORT": "ctl_abort", "FIFO_CLEAR": "ctl_fifo_clear",
+               "HOME": "ctl_home"}
         for name, v in pulses.items():
             if name.startswith("ctl_"):
                 assert v == (name == key[bitname]), (bitname, name)
@@ -129,7 +136,7 @@ async def status_bits(dut):
     await reset(dut)
     names = {"seq_busy": "BUSY", "seq_done": "DONE", "seq_timeout": "TIMEOUT",
              "seq_aborted": "ABORTED", "acc_heading_valid": "HEADING_VALID",
-             "acc_busy": "ACC_BUSY", "acc_overflow": "ACC_OVERFLOW"}
+             "acc_busy": "ACC_BUSY", "acc_overflow": "ACC_OVERFLOW", "enc_homed": "HOMED"}
     for sig, bitname in names.items():
         getattr(dut, sig).value = 1
         assert await read(dut, A["STATUS"]) == regmap.bit("STATUS", bitname)
@@ -141,23 +148,39 @@ async def record_window_and_pop(dut):
     await reset(dut)
     rng = random.Random(2)
     for _ in range(20):
-        index, flags = rng.getrandbits(16), rng.getrandbits(16)
-        count, n = rng.randrange(460800), rng.randrange(1, 1 << NW)
-        s = rng.randrange(-(1 << (SW - 1)), 1 << (SW - 1))
-        sq = rng.getrandbits(QW)
+        f = {name: rng.getrandbits(width) for name, width in FIELDS}
+        f["count"] = rng.randrange(460800)
+        f["spread"] = rng.randrange(460800)
+        f["sum"] = rng.randrange(-(1 << (SW - 1)), 1 << (SW - 1))
+        f["min"] = rng.randrange(-(1 << (DW - 1)), 1 << (DW - 1))
+        f["max"] = rng.randrange(-(1 << (DW - 1)), 1 << (DW - 1))
         dut.rec_valid.value = 1
-        dut.rec_data.value = pack_record(index, flags, count, n, s, sq)
-        words = [await read(dut, A[f"REC_{i}"]) for i in range(8)]
-        assert words[0] == index << 16 | flags
-        assert words[1] == count and words[2] == n
-        assert words[3] | words[4] << 32 == s & ((1 << 64) - 1)
-        assert words[5] | words[6] << 32 | words[7] << 64 == sq
-        wrong = await write(dut, A["REC_POP"], index ^ 1)
+        dut.rec_data.value = pack_record(**f)
+        w = [await read(dut, A[f"REC_{i}"]) for i in range(regmap.RECORD_WORDS)]
+        assert w[0] == f["index"] << 16 | f["flags"]
+        assert (w[1], w[2], w[3]) == (f["count"], f["spread"], f["n"])
+        assert w[4] | w[5] << 32 == f["sum"] & ((1 << 64) - 1)
+        assert w[6] | w[7] << 32 | w[8] << 64 == f["sumsq"]
+        assert (w[9], w[10]) == (f["min"] & 0xFFFFFFFF, f["max"] & 0xFFFFFFFF)
+        assert (w[11], w[12]) == (f["sat"], f["oor"])
+        assert w[13] | w[14] << 32 == f["tstamp"]
+        wrong = await write(dut, A["REC_POP"], f["index"] ^ 1)
         assert wrong["rec_pop"] == 0
-        right = await write(dut, A["REC_POP"], index)
+        right = await write(dut, A["REC_POP"], f["index"])
         assert right["rec_pop"] == 1
     dut.rec_valid.value = 0
     assert (await write(dut, A["REC_POP"], 0))["rec_pop"] == 0
+
+
+@cocotb.test()
+async def counters(dut):
+    await reset(dut)
+    dut.enc_index_err_count.value = 0x1234
+    dut.adc_overruns.value = 0xBEEF
+    dut.enc_illegal_count.value = 0x77
+    assert await read(dut, A["ENC_INDEX_ERR"]) == 0x1234
+    assert await read(dut, A["ADC_OVERRUNS"]) == 0xBEEF
+    assert await read(dut, A["ENC_ILLEGAL"]) == 0x77
 
 
 @cocotb.test()

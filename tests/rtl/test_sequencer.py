@@ -126,7 +126,7 @@ class Bench:
     async def reset(self, count0: int) -> None:
         Clock(self.dut.clk, PERIOD, unit="ns").start(start_high=False)
         self.count = count0
-        for name in ("start", "abort", "enc_moved", "enc_illegal", "integ_busy"):
+        for name in ("start", "abort", "enc_moved", "enc_illegal", "pos_events", "integ_busy"):
             getattr(self.dut, name).value = 0
         self.dut.enc_count.value = count0
         self.dut.rst.value = 1
@@ -204,9 +204,13 @@ class Bench:
         ill = not rst and self.rng.random() < self.plant.p_illegal
         if busy == 0 and self.trace.inp and self.trace.inp[-1]["integ_busy"]:
             ill = ill or self.rng.random() < self.plant.p_ill_handover
+        ev = 0
+        for b in range(2):
+            if not rst and self.rng.random() < self.plant.p_illegal:
+                ev |= 1 << b
         i = {"rst": rst, "start": 0, "abort": 0, "enc_count": self.count,
              "enc_moved": int(dlt % self.cpr != 0), "enc_illegal": int(ill),
-             "integ_busy": busy}
+             "pos_events": ev, "integ_busy": busy}
         i["pending"] = sum(self.moves.values())      # net motion still to come after e
         i.update(self.pending.pop(e, {}))
         i.update(extra)
@@ -220,6 +224,7 @@ class Bench:
         d.enc_count.value = i["enc_count"]
         d.enc_moved.value = i["enc_moved"]
         d.enc_illegal.value = i["enc_illegal"]
+        d.pos_events.value = i["pos_events"]
         d.integ_busy.value = i["integ_busy"]
         self.edge = e
         return o
@@ -385,7 +390,7 @@ def check_seek(tr: Trace, s: int, cfg: Cfg, cpr: int, tol: tuple[int, int] | Non
         for x in range(S, E):
             if cut(x):
                 break
-            ill |= inp[x]["enc_illegal"]
+            ill |= inp[x]["enc_illegal"] | inp[x].get("pos_events", 0) << 1
             if x > E0:
                 mov |= inp[x]["enc_moved"]
             o = out[x]

@@ -1,21 +1,25 @@
-"""window_integrator against exact Python-int sums (nsfpga.model.integrator).
+"""window_integrator against exact Python-int records (nsfpga.model.integrator).
 
-The testbench plans every clock's inputs ahead (starts, samples with random gaps, tready
-with stalls) while stepping a clock-level reference of the protocol, replays them into
-the DUT (inputs driven at falling edges, outputs read at falling edges) and compares
-every clock. Independently, each accepted record is recomputed from the sample log with
-``integrator.window`` (the first N valid samples after the start clock, the tag at the
-N-th one).
+The testbench plans every clock's inputs ahead (starts, samples with random gaps, the
+saturated flag, the out-of-range limit, a moving encoder count, tready with stalls) while
+stepping a clock-level reference of the protocol, replays them into the DUT (inputs
+driven at falling edges, outputs read at falling edges) and compares every clock.
+Independently, each accepted record is recomputed from the clock log with
+``integrator.instrument_window`` (the first N valid samples after the start clock, the
+tag at the N-th one, the limit and, for N = 0, the count at the start, the time stamp
+counted from the log's valid beats).
 """
 
 from __future__ import annotations
 
 import json
+import math
 import os
 import random
 from dataclasses import dataclass, field
 
 import cocotb
+import numpy as np
 import pytest
 from cocotb.clock import Clock
 from cocotb.triggers import FallingEdge, Timer
@@ -31,6 +35,8 @@ class Widths:
     dw: int
     nw: int
     tw: int
+    cpr: int
+    tsw: int
 
     @property
     def sw(self) -> int:
@@ -41,6 +47,10 @@ class Widths:
         return im.sumsq_width(self.dw, self.nw)
 
     @property
+    def cw(self) -> int:
+        return im.count_width(self.cpr)
+
+    @property
     def ymin(self) -> int:
         return -(1 << (self.dw - 1))
 
@@ -48,10 +58,16 @@ class Widths:
     def ymax(self) -> int:
         return (1 << (self.dw - 1)) - 1
 
+    def special_limits(self) -> list[int]:
+        """0, 1, the largest limit, and those around the largest positive sample."""
+        h = 1 << (self.dw - 1)
+        return [0, 1, h - 2, h - 1, h, (1 << self.dw) - 1]
+
 
 def widths() -> Widths:
     p = json.loads(os.environ["NSFPGA_PARAMS"])
-    return Widths(p.get("DW", 24), p.get("NW", 20), p.get("TW", 48))
+    return Widths(p.get("DW", 24), p.get("NW", 20), p.get("TW", 48), p.get("CPR", 460800),
+                  p.get("TSW", 48))
 
 
 @dataclass
@@ -59,8 +75,11 @@ class In:
     start: int = 0
     n: int = 0
     tag: int = 0
+    limit: int = 0
     valid: int = 0
     y: int = 0
+    user: int = 0
+    enc: int = 0
     ready: int = 0
 
 
@@ -68,35 +87,118 @@ class In:
 class Ref:
     """Clock-level reference of the protocol (one call of edge() per rising edge)."""
 
+    w: Widths
     state: str = "idle"
     n: int = 0
     rem: int = 0
-    s: int = 0
-    q: int = 0
     tag: int = 0
+    limit: int = 0
+    tsc: int = 0                    # valid beats so far
+    t_start: int = 0
+    t_first: int = 0
+    c_start: int = 0
+    c_first: int | None = None      # encoder count with sample 0 of the current window
+    ys: list = field(default_factory=list)
+    sats: list = field(default_factory=list)
+    cs: list = field(default_factory=list)
+    rec: im.InstrumentRecord | None = None
     accepted: list = field(default_factory=list)
+
+    def _finish(self) -> None:
+        w = self.w
+        t = self.t_start if self.n == 0 else self.t_first
+        self.rec = im.instrument_window(
+            self.ys, self.sats, self.cs, limit=self.limit, cpr=w.cpr, tstamp=t,
+            count_at_start=self.c_start, dw=w.dw, nw=w.nw, tsw=w.tsw, tag=self.tag)
+        self.state = "out"
 
     def edge(self, i: In) -> None:
         if self.state == "idle":
             if i.start:
-                self.n, self.rem, self.s, self.q = i.n, i.n, 0, 0
+                self.n, self.rem, self.limit = i.n, i.n, i.limit
+                self.t_start, self.c_start, self.c_first = self.tsc, i.enc, None
+                self.ys, self.sats, self.cs = [], [], []
                 if i.n == 0:
-                    self.tag, self.state = i.tag, "out"
+                    self.tag = i.tag
+                    self._finish()
                 else:
                     self.state = "acq"
         elif self.state == "acq":
             if i.valid:
-                self.s += i.y
-                self.q += i.y * i.y
+                if not self.ys:
+                    self.t_first, self.c_first = self.tsc, i.enc
+                self.ys.append(i.y)
+                self.sats.append(i.user)
+                self.cs.append(i.enc)
                 self.rem -= 1
                 if self.rem == 0:
-                    self.tag, self.state = i.tag, "out"
+                    self.tag = i.tag
+                    self._finish()
         elif i.ready:
-            self.accepted.append(im.WindowRecord(self.n, self.s, self.q, self.tag))
+            self.accepted.append(self.rec)
             self.state = "idle"
+        self.tsc += i.valid
 
 
-def sample(rng: random.Random, w: Widths, mode: str) -> int:
+class Encoder:
+    """A turntable's encoder count, clock by clock: rest, +-1 jitter, steady moves both
+    ways, fast moves, random jumps, dances around the wrap 0 / CPR-1 and, while a window
+    is open, jumps to the edges of d = +-CPR/2 relative to its first count."""
+
+    KINDS = ("rest", "jitter", "move", "fast", "jump", "wrap", "edge")
+
+    def __init__(self, rng: random.Random, cpr: int, weights: tuple = (3, 3, 3, 1, 1, 3, 1)):
+        self.rng, self.cpr, self.weights = rng, cpr, weights
+        self.p = rng.choice((0, cpr - 1, rng.randrange(cpr)))
+        self.kind, self.left, self.v = "rest", 0, 0
+
+    def next(self, c_first: int | None) -> int:
+        rng, cpr = self.rng, self.cpr
+        if self.left == 0:
+            self.kind = rng.choices(self.KINDS, self.weights)[0]
+            self.left = rng.randrange(1, 40)
+            self.v = rng.choice((-1, 1)) * rng.randrange(1, 4)
+            if self.kind == "fast":
+                self.v = rng.randrange(-max(1, cpr // 6), max(1, cpr // 6) + 1)
+            if self.kind == "wrap":
+                self.p = rng.choice((0, 1, cpr - 1, cpr - 2))
+        self.left -= 1
+        k = self.kind
+        if k == "jitter" or k == "wrap":
+            self.p += rng.choice((-1, 0, 1))
+        elif k in ("move", "fast"):
+            self.p += self.v
+        elif k == "jump" and rng.random() < 0.2:
+            self.p = rng.randrange(cpr)
+        elif k == "edge" and c_first is not None and rng.random() < 0.5:
+            h, hh = cpr // 2, (cpr + 1) // 2
+            self.p = c_first + rng.choice((h, h + 1, hh, -h, -hh, -h + 1, -hh + 1))
+        self.p %= cpr
+        return self.p
+
+
+class Limits:
+    """The cfg_limit input: special values and random ones, changing now and then (also
+    inside windows, where the RTL must keep the one latched at the start)."""
+
+    def __init__(self, rng: random.Random, w: Widths, p_change: float = 0.05):
+        self.rng, self.w, self.p_change = rng, w, p_change
+        self.value = 0
+
+    def next(self) -> int:
+        rng, w = self.rng, self.w
+        if rng.random() < self.p_change:
+            r = rng.random()
+            if r < 0.5:
+                self.value = rng.choice(w.special_limits())
+            elif r < 0.75:
+                self.value = rng.randrange(1 << w.dw)
+            else:
+                self.value = rng.randrange(min(1 << w.dw, 64))
+        return self.value
+
+
+def sample(rng: random.Random, w: Widths, mode: str, limit: int) -> int:
     if mode == "min":
         return w.ymin
     if mode == "max":
@@ -108,31 +210,45 @@ def sample(rng: random.Random, w: Widths, mode: str) -> int:
         return w.ymax
     if r < 0.4:
         return rng.choice((-1, 0, 1))
+    if r < 0.55:       # on and just past the limit, both signs
+        y = rng.choice((limit, limit + 1, -limit, -limit - 1))
+        return max(w.ymin, min(w.ymax, y))
     return rng.randrange(w.ymin, w.ymax + 1)
 
 
 def plan(rng: random.Random, w: Widths, windows: list[int], *, p_valid: float = 0.6,
          p_ready: float = 0.7, stall: int = 0, mode: str = "random",
-         p_spurious: float = 0.05) -> tuple[list[In], Ref]:
+         p_spurious: float = 0.05, p_sat: float = 0.25, gap_max: int = 6,
+         enc: Encoder | None = None, limits: Limits | list[int] | None = None,
+         ) -> tuple[list[In], Ref]:
     """Per-clock inputs running the given window lengths back to back (with idle gaps,
-    spurious starts while busy, samples while idle, tready stalls)."""
-    ref = Ref()
+    spurious starts while busy, samples while idle, tready stalls). ``limits`` may be a
+    list: the limit in force at each window's start, one per window."""
+    ref = Ref(w)
+    enc = enc or Encoder(rng, w.cpr)
+    lim_list = list(limits) if isinstance(limits, list) else None
+    lim_gen = limits if isinstance(limits, Limits) else Limits(rng, w)
     clocks: list[In] = []
     todo = list(windows)
     stall_left = 0
     gap = rng.randrange(0, 4)
     while todo or ref.state != "idle":
-        i = In(tag=rng.randrange(1 << w.tw), valid=int(rng.random() < p_valid))
-        if i.valid:
-            i.y = sample(rng, w, mode)
+        i = In(tag=rng.randrange(1 << w.tw), valid=int(rng.random() < p_valid),
+               enc=enc.next(ref.c_first if ref.state == "acq" else None),
+               limit=lim_gen.next())
         if ref.state == "idle" and todo:
             if gap == 0:
                 i.start, i.n = 1, todo.pop(0)
-                gap = rng.randrange(0, 6)
+                if lim_list is not None:
+                    i.limit = lim_list.pop(0)
+                gap = rng.randrange(0, gap_max)
             else:
                 gap -= 1
         elif ref.state != "idle" and rng.random() < p_spurious:
             i.start, i.n = 1, rng.randrange(1 << w.nw)           # ignored: busy
+        if i.valid:
+            i.y = sample(rng, w, mode, ref.limit if ref.state == "acq" else i.limit)
+            i.user = int(rng.random() < p_sat)
         if ref.state == "out" and stall and stall_left == 0 and rng.random() < 0.5:
             stall_left = stall
         if stall_left:
@@ -142,48 +258,64 @@ def plan(rng: random.Random, w: Widths, windows: list[int], *, p_valid: float = 
             i.ready = int(rng.random() < p_ready)
         ref.edge(i)
         clocks.append(i)
-    clocks += [In(ready=1) for _ in range(3)]
+    clocks += [In(ready=1, enc=enc.next(None)) for _ in range(3)]
     return clocks, ref
 
 
-def read(dut, w: Widths) -> dict:
+FIELDS = ("n", "sum", "sumsq", "tag", "min", "max", "sat", "oor", "tstamp", "count",
+          "spread")
+
+
+def read(dut) -> dict:
     out = {"busy": int(dut.busy.value), "valid": int(dut.m_axis_tvalid.value)}
     if out["valid"]:
-        out.update(n=int(dut.m_axis_n.value), s=dut.m_axis_sum.value.to_signed(),
-                   q=int(dut.m_axis_sumsq.value), tag=int(dut.m_axis_tag.value))
+        out["rec"] = im.InstrumentRecord(
+            n=int(dut.m_axis_n.value), sum=dut.m_axis_sum.value.to_signed(),
+            sumsq=int(dut.m_axis_sumsq.value), tag=int(dut.m_axis_tag.value),
+            min=dut.m_axis_min.value.to_signed(), max=dut.m_axis_max.value.to_signed(),
+            sat=int(dut.m_axis_sat.value), oor=int(dut.m_axis_oor.value),
+            tstamp=int(dut.m_axis_tstamp.value), count=int(dut.m_axis_count.value),
+            spread=int(dut.m_axis_spread.value))
     return out
+
+
+INPUTS = ("start", "n_samples", "tag_in", "cfg_limit", "s_axis_tvalid", "s_axis_tdata",
+          "s_axis_tuser", "enc_count", "m_axis_tready")
 
 
 async def reset(dut) -> None:
     Clock(dut.clk, PERIOD, unit="ns").start(start_high=False)
     dut.rst.value = 1
-    for name in ("start", "n_samples", "tag_in", "s_axis_tvalid", "s_axis_tdata",
-                 "m_axis_tready"):
+    for name in INPUTS:
         getattr(dut, name).value = 0
     for _ in range(3):
         await FallingEdge(dut.clk)
     dut.rst.value = 0
 
 
-async def replay(dut, w: Widths, clocks: list[In]) -> list[im.WindowRecord]:
+def diff_fields(a: im.InstrumentRecord, b: im.InstrumentRecord) -> str:
+    return ", ".join(f"{f}: {getattr(a, f)} != {getattr(b, f)}" for f in FIELDS
+                     if getattr(a, f) != getattr(b, f))
+
+
+async def replay(dut, w: Widths, clocks: list[In]) -> list[im.InstrumentRecord]:
     """Drive the plan, compare every clock with a fresh reference, return the records
     the DUT handed over (tvalid && tready at a rising edge)."""
     await reset(dut)
-    ref = Ref()
-    got: list[im.WindowRecord] = []
+    ref = Ref(w)
+    got: list[im.InstrumentRecord] = []
     prev: dict | None = None
     held = 0
     applied = In()
     ymask = (1 << w.dw) - 1
     for k, i in enumerate(clocks):
         await FallingEdge(dut.clk)
-        out = read(dut, w)
+        out = read(dut)
         exp_busy = int(ref.state != "idle" or applied.start)
         assert out["busy"] == exp_busy, f"clock {k}: busy {out['busy']}"
         assert out["valid"] == int(ref.state == "out"), f"clock {k}: tvalid {out['valid']}"
         if out["valid"]:
-            exp = (ref.n, ref.s, ref.q, ref.tag)
-            assert (out["n"], out["s"], out["q"], out["tag"]) == exp, f"clock {k}: {out}"
+            assert out["rec"] == ref.rec, f"clock {k}: {diff_fields(out['rec'], ref.rec)}"
             if prev is not None and prev["valid"] and not applied.ready:
                 assert out == prev, f"clock {k}: record changed while stalled"
                 held += 1
@@ -191,11 +323,14 @@ async def replay(dut, w: Widths, clocks: list[In]) -> list[im.WindowRecord]:
         dut.start.value = i.start
         dut.n_samples.value = i.n
         dut.tag_in.value = i.tag
+        dut.cfg_limit.value = i.limit
         dut.s_axis_tvalid.value = i.valid
         dut.s_axis_tdata.value = i.y & ymask
+        dut.s_axis_tuser.value = i.user
+        dut.enc_count.value = i.enc
         dut.m_axis_tready.value = i.ready
         if out["valid"] and i.ready:
-            got.append(im.WindowRecord(out["n"], out["s"], out["q"], out["tag"]))
+            got.append(out["rec"])
         prev = out
         applied = i
         ref.edge(i)
@@ -205,10 +340,27 @@ async def replay(dut, w: Widths, clocks: list[In]) -> list[im.WindowRecord]:
     return got
 
 
-def from_log(clocks: list[In], w: Widths) -> list[im.WindowRecord]:
+@dataclass
+class Window:
+    """One window as the log shows it (for coverage checks)."""
+
+    n: int
+    ys: list
+    sats: list
+    cs: list
+    limit: int
+    c_start: int
+    t: int          # valid beats before the first sample (before the start for N = 0)
+
+
+def from_log(clocks: list[In], w: Widths) -> tuple[list[im.InstrumentRecord], list[Window]]:
     """The records by the definition: after each accepted start, the first N valid samples
-    of the following clocks; the tag with the N-th (with the start for N = 0)."""
-    recs = []
+    of the following clocks; the tag with the N-th (with the start for N = 0); the time
+    stamp the number of valid beats before the first sample (before the start, N = 0)."""
+    beats = [0]
+    for i in clocks:
+        beats.append(beats[-1] + i.valid)
+    recs, wins = [], []
     k = 0
     idle = True
     while k < len(clocks):
@@ -216,21 +368,36 @@ def from_log(clocks: list[In], w: Widths) -> list[im.WindowRecord]:
         if idle and i.start:
             n = i.n
             if n == 0:
-                win, tag, last = [], i.tag, k
+                idx, tag, last, t = [], i.tag, k, beats[k]
             else:
                 idx = [j for j in range(k + 1, len(clocks)) if clocks[j].valid][:n]
-                win, tag, last = [clocks[j].y for j in idx], clocks[idx[-1]].tag, idx[-1]
-            recs.append(im.window(win, w.dw, w.nw, tag))
+                tag, last, t = clocks[idx[-1]].tag, idx[-1], beats[idx[0]]
+            win = Window(n, [clocks[j].y for j in idx], [clocks[j].user for j in idx],
+                         [clocks[j].enc for j in idx], i.limit, i.enc, t)
+            recs.append(im.instrument_window(
+                win.ys, win.sats, win.cs, limit=win.limit, cpr=w.cpr, tstamp=t,
+                count_at_start=win.c_start, dw=w.dw, nw=w.nw, tsw=w.tsw, tag=tag))
+            wins.append(win)
             # busy until the first clock after `last` with tready (the accept), then idle
             k = next(j for j in range(last + 1, len(clocks)) if clocks[j].ready) + 1
             continue
         k += 1
-    return recs
+    return recs, wins
+
+
+async def run_plan(dut, w: Widths, clocks: list[In], ref: Ref) -> tuple[list, list]:
+    got = await replay(dut, w, clocks)
+    exp, wins = from_log(clocks, w)
+    assert got == ref.accepted
+    for g, e in zip(got, exp, strict=True):
+        assert g == e, diff_fields(g, e)
+    return got, wins
 
 
 @cocotb.test()
 async def random_windows(dut) -> None:
-    """Random window lengths (0, 1, small, larger), random sample gaps and tready."""
+    """Random window lengths (0, 1, small, larger), random sample gaps, flags, limits,
+    encoder motion and tready."""
     w = widths()
     rng = random.Random(w.dw * 100 + w.nw)
     nmax = (1 << w.nw) - 1
@@ -238,27 +405,142 @@ async def random_windows(dut) -> None:
         rng.choice((rng.randrange(1, 8), rng.randrange(1, min(nmax, 120) + 1)))
         for _ in range(40)]
     clocks, ref = plan(rng, w, lengths)
-    got = await replay(dut, w, clocks)
-    assert got == ref.accepted == from_log(clocks, w)
+    got, _ = await run_plan(dut, w, clocks, ref)
     assert [r.n for r in got] == lengths
+    assert any(r.sat for r in got) and any(r.oor for r in got)
+    assert any(r.spread for r in got)
 
 
 @cocotb.test()
 async def backpressure(dut) -> None:
-    """tready held low for long stretches: the record stays put, samples and starts in
-    the meantime are ignored."""
+    """tready held low for long stretches: the record stays put, samples, starts, limit
+    and encoder changes in the meantime are ignored."""
     w = widths()
     rng = random.Random(3)
-    lengths = [rng.randrange(0, 20) for _ in range(15)]
-    clocks, ref = plan(rng, w, lengths, p_valid=0.9, p_ready=0.3, stall=40, p_spurious=0.3)
-    got = await replay(dut, w, clocks)
-    assert got == ref.accepted == from_log(clocks, w)
+    nmax = (1 << w.nw) - 1
+    lengths = [rng.randrange(0, min(nmax, 19) + 1) for _ in range(15)]
+    clocks, ref = plan(rng, w, lengths, p_valid=0.9, p_ready=0.3, stall=40, p_spurious=0.3,
+                       limits=Limits(rng, w, p_change=0.3))
+    await run_plan(dut, w, clocks, ref)
     assert replay.held > 100
 
 
 @cocotb.test()
+async def flags_and_limits(dut) -> None:
+    """min/max/sat/oor: every special limit (0, 1, around 2^(DW-1), the largest) and random
+    ones, each held for several windows, random saturated flags, samples at the limit."""
+    w = widths()
+    rng = random.Random(11)
+    nmax = (1 << w.nw) - 1
+    lims = [x for x in w.special_limits() for _ in range(3)]
+    lims += [rng.randrange(1 << w.dw) for _ in range(6)] + [rng.randrange(16) for _ in range(6)]
+    lengths = [rng.randrange(1, min(nmax, 30) + 1) for _ in lims]
+    lengths[::7] = [1] * len(lengths[::7])
+    for p_sat in (0.0, 0.3, 1.0):
+        clocks, ref = plan(rng, w, lengths, p_valid=0.8, limits=list(lims),
+                           p_sat=p_sat, p_spurious=0.1)
+        got, wins = await run_plan(dut, w, clocks, ref)
+        assert [r.n for r in got] == lengths
+        for r, win in zip(got, wins, strict=True):
+            a = np.array(win.ys, dtype=np.int64)
+            # the model against a second statement of the definitions (numpy)
+            assert r.min == a.min() and r.max == a.max()
+            assert r.oor == int(np.count_nonzero(np.abs(a) > win.limit))
+            assert r.sat == int(np.count_nonzero(win.sats))
+            if win.limit == w.ymax:
+                assert r.oor == int(np.count_nonzero(a == w.ymin))
+            if win.limit > w.ymax:
+                assert r.oor == 0
+        if p_sat == 1.0:
+            assert all(r.sat == r.n for r in got)
+        if p_sat == 0.0:
+            assert all(r.sat == 0 for r in got)
+    hl = 1 << (w.dw - 1)
+    assert any(r.oor for r, win in zip(got, wins, strict=True) if win.limit == hl - 1)
+    assert all(r.oor == 0 for r, win in zip(got, wins, strict=True) if win.limit >= hl)
+    assert any(r.oor == r.n for r, win in zip(got, wins, strict=True) if win.limit == 0)
+
+
+@cocotb.test()
+async def encoder_centre_and_spread(dut) -> None:
+    """Centre count and spread with a count that moves inside the window: wraps through
+    0 and CPR-1 both ways, jumps to d = +-CPR/2, fast moves, a turntable at rest."""
+    w = widths()
+    rng = random.Random(17)
+    nmax = (1 << w.nw) - 1
+    lengths = [0, 1, 2, 3, 4, 5] + [rng.randrange(1, min(nmax, 60) + 1) for _ in range(40)]
+    enc = Encoder(rng, w.cpr, weights=(1, 2, 2, 1, 1, 4, 3))
+    clocks, ref = plan(rng, w, lengths, p_valid=0.7, enc=enc)
+    got, wins = await run_plan(dut, w, clocks, ref)
+    h, hh = w.cpr // 2, (w.cpr + 1) // 2
+    wrapped = edge_hi = edge_lo = 0
+    for r, win in zip(got, wins, strict=True):
+        if win.n:
+            assert r.count == win.cs[win.n // 2]
+            ds = [(c - win.cs[0]) % w.cpr for c in win.cs]
+            ds = [d - w.cpr if d > w.cpr / 2 else d for d in ds]   # float half: (-CPR/2, CPR/2]
+            assert r.spread == max(ds) - min(ds)
+            near0 = [c for c in win.cs if c <= w.cpr // 8]
+            nearc = [c for c in win.cs if c >= w.cpr - 1 - w.cpr // 8]
+            wrapped += bool(near0 and nearc and r.spread < w.cpr // 4)
+            edge_hi += h in ds
+            edge_lo += (-hh + 1) in ds
+        else:
+            assert r.count == win.c_start and r.spread == 0
+    assert (wrapped >= 3 or w.cpr < 64) and edge_hi and edge_lo
+    # at rest: spread 0, the count the resting one
+    enc = Encoder(rng, w.cpr, weights=(1, 0, 0, 0, 0, 0, 0))
+    clocks, ref = plan(rng, w, [rng.randrange(1, min(nmax, 50) + 1) for _ in range(5)],
+                       enc=enc)
+    got, _ = await run_plan(dut, w, clocks, ref)
+    assert all(r.spread == 0 and r.count == clocks[0].enc for r in got)
+
+
+@cocotb.test()
+async def timestamps(dut) -> None:
+    """Time stamps over many windows with samples (and long gaps) between them; the
+    counter counts every beat, acquiring or not, and wraps at 2^TSW."""
+    w = widths()
+    rng = random.Random(23)
+    nmax = (1 << w.nw) - 1
+    lengths = [rng.choice((0, 1, rng.randrange(1, min(nmax, 12) + 1))) for _ in range(40)]
+    clocks, ref = plan(rng, w, lengths, p_valid=0.85, p_ready=0.8, gap_max=60)
+    got, wins = await run_plan(dut, w, clocks, ref)
+    # unwrapping the stamps (steps below 2^TSW) gives the beat counts of the log
+    steps = [(b.tstamp - a.tstamp) % (1 << w.tsw) for a, b in zip(got, got[1:], strict=False)]
+    t = wins[0].t
+    for win, s in zip(wins[1:], steps, strict=True):
+        t += s
+        assert (win.t - t) % (1 << w.tsw) == 0
+        t = win.t
+    assert all(b.t >= a.t for a, b in zip(wins, wins[1:], strict=False))
+    assert any(b.t > a.t for a, b in zip(wins, wins[1:], strict=False) if a.n == 0 and b.n)
+    if w.tsw < 16:
+        assert wins[-1].t >= 2 << w.tsw, "the stamp did not wrap twice"
+
+
+@cocotb.test()
+async def short_windows(dut) -> None:
+    """N = 0 and N = 1 in long runs (back to back and with gaps)."""
+    w = widths()
+    rng = random.Random(29)
+    lengths = [rng.choice((0, 1)) for _ in range(60)] + [0, 0, 1, 1, 0, 1]
+    for p_valid in (1.0, 0.4):
+        clocks, ref = plan(rng, w, lengths, p_valid=p_valid, p_ready=0.9, gap_max=3)
+        got, wins = await run_plan(dut, w, clocks, ref)
+        for r, win in zip(got, wins, strict=True):
+            if r.n == 0:
+                assert (r.min, r.max, r.sat, r.oor, r.spread) == (w.ymax, w.ymin, 0, 0, 0)
+                assert r.count == win.c_start
+            else:
+                assert r.min == r.max == win.ys[0] and r.spread == 0
+                assert r.count == win.cs[0] and r.sat == win.sats[0]
+
+
+@cocotb.test()
 async def full_scale_largest_n(dut) -> None:
-    """The largest N at full scale, both signs, plus alternating extremes: no overflow.
+    """The largest N at full scale, both signs, plus alternating extremes: no overflow
+    (sums, and the sat / oor counts at N with every sample flagged and limit 0).
 
     With few samples per window (reduced widths) each clock is checked; with the default
     widths (2^20 - 1 samples) the samples come back to back with no Python per clock."""
@@ -266,35 +548,41 @@ async def full_scale_largest_n(dut) -> None:
     nmax = (1 << w.nw) - 1
     if nmax <= 1 << 12:
         rng = random.Random(4)
-        got_all, exp_all = [], []
+        got_all = []
         for mode in ("min", "max", "random"):
-            clocks, ref = plan(rng, w, [nmax, nmax], p_valid=0.8, mode=mode)
-            got = await replay(dut, w, clocks)
+            clocks, ref = plan(rng, w, [nmax, nmax], p_valid=0.8, mode=mode, p_sat=1.0,
+                               limits=[0, 0])
+            got, _ = await run_plan(dut, w, clocks, ref)
             got_all += got
-            exp_all += from_log(clocks, w)
-            assert got == ref.accepted
-        assert got_all == exp_all
         assert got_all[0].sum == nmax * w.ymin and got_all[0].sumsq == nmax * w.ymin ** 2
         assert got_all[2].sum == nmax * w.ymax
+        assert all(r.sat == nmax for r in got_all)
+        assert all(r.oor == nmax for r in got_all[:4])
         return
     await reset(dut)
     # y = ymin is the worst case of both sums; Icarus takes ~25 s per 2^20 clocks, so
     # the positive side at the largest N runs on Verilator only.
     extremes = (w.ymin, w.ymax) if cocotb.SIM_NAME.lower().startswith("verilator") else (w.ymin,)
-    for y in extremes:
+    for k, y in enumerate(extremes):
+        c = w.cpr - 1 if y < 0 else 0
         await FallingEdge(dut.clk)
         dut.start.value, dut.n_samples.value, dut.tag_in.value = 1, nmax, 0
+        dut.cfg_limit.value = 0
+        dut.enc_count.value = c
         dut.m_axis_tready.value = 0
         await FallingEdge(dut.clk)
         dut.start.value = 0
+        dut.cfg_limit.value = (1 << w.dw) - 1          # latched at the start: no effect
         dut.s_axis_tvalid.value = 1
         dut.s_axis_tdata.value = y & ((1 << w.dw) - 1)
+        dut.s_axis_tuser.value = 1
         dut.tag_in.value = (1 << w.tw) - 1 if y < 0 else 0x123456789ABC
         await Timer(PERIOD * (nmax - 1), unit="ns")
         await FallingEdge(dut.clk)
         assert int(dut.m_axis_tvalid.value) == 0
         await FallingEdge(dut.clk)                     # the N-th sample was taken
         dut.s_axis_tvalid.value = 0
+        dut.s_axis_tuser.value = 0
         assert int(dut.m_axis_tvalid.value) == 1
         exp_s, exp_q = nmax * y, nmax * y * y          # im.window without a 1M-long list
         assert int(dut.m_axis_n.value) == nmax
@@ -302,6 +590,10 @@ async def full_scale_largest_n(dut) -> None:
         assert int(dut.m_axis_sumsq.value) == exp_q
         assert int(dut.m_axis_tag.value) == (
             (1 << w.tw) - 1 if y < 0 else 0x123456789ABC)
+        assert dut.m_axis_min.value.to_signed() == dut.m_axis_max.value.to_signed() == y
+        assert int(dut.m_axis_sat.value) == int(dut.m_axis_oor.value) == nmax
+        assert int(dut.m_axis_tstamp.value) == k * nmax   # beats of the earlier windows
+        assert int(dut.m_axis_count.value) == c and int(dut.m_axis_spread.value) == 0
         dut.m_axis_tready.value = 1
         await FallingEdge(dut.clk)
         dut.m_axis_tready.value = 0
@@ -317,8 +609,7 @@ async def large_values_default_widths(dut) -> None:
     lengths = [min(nmax, rng.randrange(100, 400)) for _ in range(4)] + [1, 0, 1]
     for mode in ("min", "max"):
         clocks, ref = plan(rng, w, lengths, p_valid=1.0, p_ready=1.0, mode=mode)
-        got = await replay(dut, w, clocks)
-        assert got == ref.accepted == from_log(clocks, w)
+        await run_plan(dut, w, clocks, ref)
 
 
 def test_model_widths() -> None:
@@ -342,10 +633,71 @@ def test_model_widths() -> None:
     assert im.to_signed(im.to_unsigned(-5, 12), 12) == -5
 
 
-PARAMS = [{}, {"DW": 8, "NW": 6, "TW": 8}, {"DW": 16, "NW": 10, "TW": 16}]
+@pytest.mark.parametrize("cpr", [2, 3, 4, 1000, 1001, 4096, 460800])
+def test_model_count_diff(cpr: int) -> None:
+    """count_diff is congruent to c - c0, lies in (-CPR/2, CPR/2] (float bound), takes each
+    value of that range once per c0; count_width is clog2 (float log2)."""
+    rng = random.Random(cpr)
+    cw = im.count_width(cpr)
+    assert cw == math.ceil(math.log2(cpr)) and cpr - 1 < 1 << cw
+    for c0 in {0, 1, cpr - 1, cpr // 2, rng.randrange(cpr)}:
+        cs = range(cpr) if cpr <= 4096 else [rng.randrange(cpr) for _ in range(2000)]
+        ds = [im.count_diff(c, c0, cpr) for c in cs]
+        assert all((d - (c - c0)) % cpr == 0 for c, d in zip(cs, ds, strict=True))
+        assert all(-cpr / 2 < d <= cpr / 2 for d in ds)
+        if cpr <= 4096:
+            assert len(set(ds)) == cpr
 
 
-@pytest.mark.parametrize("params", PARAMS, ids=["default", "dw8nw6", "dw16nw10"])
+def test_model_spread_against_unwrap() -> None:
+    """For a slow motion that stays within half a turn of its first count, the spread is
+    the range of the unwrapped encoder angle (numpy.unwrap, float64) in counts; at rest 0."""
+    rng = random.Random(5)
+    for cpr in (1001, 4096, 460800):
+        for _ in range(30):
+            n = rng.randrange(1, 300)
+            c0 = rng.choice((0, cpr - 1, rng.randrange(cpr)))
+            steps = [rng.randrange(-3, 4) * max(1, cpr // 2000) for _ in range(n - 1)]
+            pos = np.concatenate(([c0], c0 + np.cumsum(steps, dtype=np.int64)))
+            if pos.size and np.abs(pos - c0).max() >= cpr / 2:
+                continue
+            counts = [int(p) % cpr for p in pos]
+            r = im.instrument_window([0] * n, [0] * n, counts, limit=0, cpr=cpr, tstamp=0,
+                                     count_at_start=0, dw=8, nw=10)
+            ang = np.unwrap(2 * np.pi * np.array(counts, dtype=np.float64) / cpr)
+            span = (ang.max() - ang.min()) * cpr / (2 * np.pi)
+            assert abs(r.spread - span) < 1e-6 * cpr
+            assert r.count == counts[n // 2]
+        r = im.instrument_window([1, 2], [0, 0], [7, 7], limit=0, cpr=cpr, tstamp=3,
+                                 count_at_start=5, dw=8, nw=10)
+        assert r.spread == 0 and r.count == 7
+
+
+def test_model_empty_window() -> None:
+    """N = 0: min/max the empty-window values, the start's count and time stamp."""
+    for dw, tsw in ((8, 10), (24, 48)):
+        r = im.instrument_window([], [], [], limit=0, cpr=1001, tstamp=(1 << tsw) + 9,
+                                 count_at_start=1000, dw=dw, nw=6, tsw=tsw)
+        assert (r.n, r.sum, r.sumsq, r.sat, r.oor, r.spread) == (0, 0, 0, 0, 0, 0)
+        assert r.min == (1 << (dw - 1)) - 1 and r.max == -(1 << (dw - 1))
+        assert r.count == 1000 and r.tstamp == 9
+    with pytest.raises(ValueError):
+        im.instrument_window([1], [0], [1001], limit=0, cpr=1001, tstamp=0, count_at_start=0)
+    with pytest.raises(ValueError):
+        im.instrument_window([1], [0], [0], limit=1 << 8, cpr=1001, tstamp=0,
+                             count_at_start=0, dw=8, nw=6)
+
+
+PARAMS = [
+    {},
+    {"DW": 8, "NW": 6, "TW": 8, "CPR": 1001, "TSW": 7},
+    {"DW": 16, "NW": 10, "TW": 16, "CPR": 4096, "TSW": 9},
+    {"DW": 4, "NW": 3, "TW": 4, "CPR": 3, "TSW": 4},
+]
+
+
+@pytest.mark.parametrize("params", PARAMS, ids=["default", "dw8nw6cpr1001", "dw16nw10cpr4096",
+                                                "dw4nw3cpr3"])
 def test_window_integrator(sim: str, params: dict) -> None:
     run_block(sim, "window_integrator", rtl_sources("window_integrator"),
               test_module="test_window_integrator", parameters=params)

@@ -144,3 +144,33 @@ def test_seek_silent_port(tmp_path: Path) -> None:
     assert "Traceback" not in proc.stderr
     assert "not answering" in proc.stderr
 
+
+
+def test_seek_sigma_delta_front_end(tmp_path: Path) -> None:
+    """The core built with the sigma-delta modulator and CIC decimator instead of the SPI ADC."""
+    out = seek_json(tmp_path, "--sim-adc", "sd", "--positions", "36", "--sim-noise-mv", "5",
+                    "--sim-heading", "123.4", "--sim-seed", "11")
+    bound = crb_arcsec(36, 5e-3, 3.23)
+    err = angle_error_arcsec(out["heading_deg"], 123.4)
+    assert abs(err) < 4.5 * bound, f"error {err:.1f} arcsec, bound {bound:.1f}"
+    assert abs(angle_error_arcsec(out["onchip_heading_deg"],
+                                  out["host_formula_heading_deg"])) < 1.0
+
+
+def test_seek_records_carry_spread_and_flags(tmp_path: Path) -> None:
+    out = seek_json(tmp_path, "--positions", "8", "--sim-seed", "3")
+    lines = [ln for ln in Path(out["records_file"]).read_text().splitlines()
+             if not ln.startswith("#")]
+    header = lines[0].split(",")
+    for col in ("encoder", "spread", "flags", "y_min", "y_max", "saturated", "out_of_range",
+                "tstamp", "n", "sum_y"):
+        assert col in header, col
+    rows = [dict(zip(header, ln.split(","), strict=True)) for ln in lines[1:]]
+    assert len(rows) == 8
+    stamps = [int(r["tstamp"]) for r in rows]
+    assert stamps == sorted(stamps) and len(set(stamps)) == 8
+    for r in rows:
+        n = int(r["n"])
+        assert int(r["y_min"]) * n <= int(r["sum_y"]) <= int(r["y_max"]) * n
+        assert int(r["spread"]) >= 0 and int(r["flags"]) >= 0
+    assert out["max_spread_counts"] == max(int(r["spread"]) for r in rows)

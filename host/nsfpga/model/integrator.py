@@ -1,7 +1,10 @@
-"""Model of ``rtl/window_integrator.v``: exact window sums in Python integers.
+"""Model of ``rtl/window_integrator.v``: exact window records in Python integers.
 
 A window of N signed DW-bit samples y gives the record (N, S, Q) with S = sum y and
-Q = sum y^2. Their widths are chosen so that no N < 2^NW at full scale overflows:
+Q = sum y^2 (:func:`window`), and the full record (:func:`instrument_window`) adds min,
+max, the saturated and out-of-range counts, the time stamp, the encoder count at the
+centre and the encoder spread. The sum widths are chosen so that no N < 2^NW at full
+scale overflows:
 
 * S is signed, SW = DW + NW bits: |S| <= (2^NW - 1) 2^(DW-1) < 2^(DW+NW-1).
 * Q is unsigned, QW = 2 DW - 1 + NW bits: y^2 <= 2^(2 DW - 2) (y = -2^(DW-1)), so
@@ -10,7 +13,7 @@ Q = sum y^2. Their widths are chosen so that no N < 2^NW at full scale overflows
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 
@@ -49,6 +52,74 @@ def window(samples: Iterable[int], dw: int = 24, nw: int = 20, tag: int = 0) -> 
     assert -(1 << (sw - 1)) <= s < 1 << (sw - 1)
     assert 0 <= q < 1 << qw
     return WindowRecord(n, s, q, tag)
+
+
+@dataclass(frozen=True)
+class InstrumentRecord:
+    n: int
+    sum: int       # signed
+    sumsq: int     # unsigned
+    tag: int
+    min: int       # signed; 2^(DW-1) - 1 for N = 0
+    max: int       # signed; -2^(DW-1) for N = 0
+    sat: int       # samples flagged saturated
+    oor: int       # samples out of range
+    tstamp: int    # sample counter (mod 2^TSW) at the first sample (at the start for N = 0)
+    count: int     # encoder count with sample floor(N/2) (at the start for N = 0)
+    spread: int    # max d - min d, d = count_diff(c, c_first, CPR)
+
+
+def count_width(cpr: int) -> int:
+    """CW = clog2(CPR): bits of an encoder count 0 .. CPR-1."""
+    return (cpr - 1).bit_length()
+
+
+def count_diff(c: int, c0: int, cpr: int) -> int:
+    """(c - c0) mod CPR as a signed value in (-CPR/2, CPR/2]."""
+    d = (c - c0) % cpr
+    return d - cpr if 2 * d > cpr else d
+
+
+def out_of_range(y: int, limit: int) -> bool:
+    """y > limit or y < -limit (limit an unsigned magnitude)."""
+    return y > limit or y < -limit
+
+
+def centre_index(n: int) -> int:
+    """0-based index of the sample whose encoder count is the record's count."""
+    return n // 2
+
+
+def instrument_window(samples: Sequence[int], sat: Sequence[int], counts: Sequence[int], *,
+                      limit: int, cpr: int, tstamp: int, count_at_start: int,
+                      dw: int = 24, nw: int = 20, tsw: int = 48,
+                      tag: int = 0) -> InstrumentRecord:
+    """The full record of one window from its per-sample inputs (y, saturated flag,
+    encoder count with each sample). ``tstamp`` is the number of sample beats since
+    reset before the first sample (before the start for N = 0); ``count_at_start`` is
+    the encoder count at the start (used for N = 0 only)."""
+    if not len(samples) == len(sat) == len(counts):
+        raise ValueError("samples, sat and counts differ in length")
+    if not 0 <= limit < 1 << dw:
+        raise ValueError(f"limit {limit} outside u{dw}")
+    if not all(0 <= c < cpr for c in [*counts, count_at_start]):
+        raise ValueError(f"encoder count outside 0 .. {cpr - 1}")
+    base = window(samples, dw, nw, tag)
+    ys = [int(y) for y in samples]
+    n = base.n
+    if n == 0:
+        lo, hi = (1 << (dw - 1)) - 1, -(1 << (dw - 1))
+        count, spread = count_at_start, 0
+    else:
+        lo, hi = min(ys), max(ys)
+        count = int(counts[centre_index(n)])
+        ds = [count_diff(int(c), int(counts[0]), cpr) for c in counts]
+        spread = max(ds) - min(ds)
+    assert 0 <= spread < 1 << count_width(cpr)
+    return InstrumentRecord(
+        n=n, sum=base.sum, sumsq=base.sumsq, tag=tag, min=lo, max=hi,
+        sat=sum(1 for f in sat if f), oor=sum(1 for y in ys if out_of_range(y, limit)),
+        tstamp=tstamp % (1 << tsw), count=count, spread=spread)
 
 
 def to_signed(value: int, bits: int) -> int:
