@@ -44,6 +44,8 @@ regmap:
 bench:
 	$(PY) bench/seek_speed.py
 	$(PY) bench/monte_carlo.py --seeds 40
+	$(PY) bench/decimation_error.py
+	$(PY) bench/area.py
 
 clean:
 	rm -rf build
