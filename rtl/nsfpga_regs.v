@@ -27,6 +27,9 @@ module nsfpga_regs #(
     parameter ADC_FS_UV = 10_000_000,
     parameter FW        = 8,
     parameter TSW       = 48,
+    parameter U         = SW + G - 2,
+    parameter ZW        = 56,
+    parameter STW       = SW + PW + 2 * XW + 8 * (U + 2 + PW),
     parameter RECW      = 32 + 2 * CW + 3 * NW + SW + QW + 2 * DW + TSW,
     parameter LW        = 5
 ) (
@@ -80,7 +83,8 @@ module nsfpga_regs #(
     input  wire [XW-1:0]   acc_y,
     input  wire [PW:0]     acc_n,
     input  wire [31:0]     acc_heading,
-    input  wire [MW-1:0]   acc_magnitude
+    input  wire [MW-1:0]   acc_magnitude,
+    input  wire [STW-1:0]  acc_stats
 );
     // The shared map defines every address and bit; not all of them are decoded here.
     /* verilator lint_off UNUSEDPARAM */
@@ -93,6 +97,7 @@ module nsfpga_regs #(
     localparam [31:0] SETTLE_RESET = CLK_HZ / 2 * 5;  // 2.5 s
     localparam [31:0] STABLE_RESET = CLK_HZ / 1000;   // 1 ms
     localparam [31:0] CAPS = (DW << 24) | (SW << 16) | (G << 8) | ITER;
+    localparam [31:0] CAPS2 = (ZW << 16) | (PW << 8) | U;
 
     // record fields, from the LSB up
     localparam OFF_FLAGS  = 16;
@@ -122,6 +127,29 @@ module nsfpga_regs #(
     wire [95:0]   x96       = {{(96 - XW){acc_x[XW-1]}}, acc_x};
     wire [95:0]   y96       = {{(96 - XW){acc_y[XW-1]}}, acc_y};
     wire [95:0]   m96       = {{(96 - MW){1'b0}}, acc_magnitude};
+
+    // The accumulator's exact least-squares sums (seek_accumulator's stats bus: sum S, then
+    // X2, Y2, then C1, S1 .. C4, S4), each sign-extended to its words of the STAT_ region.
+    localparam SSW = SW + PW;
+    localparam UW  = U + 2 + PW;
+    wire [63:0] st_sum_s = {{(64 - SSW){acc_stats[SSW - 1]}}, acc_stats[SSW-1:0]};
+    wire [95:0] st_x2 = {{(96 - XW){acc_stats[SSW + XW - 1]}}, acc_stats[SSW +: XW]};
+    wire [95:0] st_y2 = {{(96 - XW){acc_stats[SSW + 2 * XW - 1]}}, acc_stats[SSW + XW +: XW]};
+    wire [8*96-1:0] st_units;
+    genvar k;
+    generate
+        for (k = 0; k < 8; k = k + 1) begin : g_unit
+            localparam integer OFF = SSW + 2 * XW + k * UW;
+            assign st_units[96*k +: 96] = {{(96 - UW){acc_stats[OFF + UW - 1]}},
+                                           acc_stats[OFF +: UW]};
+        end
+    endgenerate
+    wire [32*32-1:0] stat_words = {st_units, st_y2, st_x2, st_sum_s};
+    wire [7:0]       stat_offset = reg_addr - REG_STAT_SUM_S_0;
+    wire [4:0]       stat_index  = stat_offset[4:0];  // in range where it is used
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire             stat_unused = &{1'b0, stat_offset[7:5]};
+    /* verilator lint_on UNUSEDSIGNAL */
 
     localparam AW = $clog2(REGMAP_NREGS);
     wire addr_in_map = (reg_addr >> AW) == 8'd0;
@@ -199,6 +227,7 @@ module nsfpga_regs #(
                 REG_CLK_HZ:        reg_rdata <= CLK_HZ;
                 REG_CPR:           reg_rdata <= CPR;
                 REG_CAPS:          reg_rdata <= CAPS;
+                REG_CAPS2:         reg_rdata <= CAPS2;
                 REG_ADC_FS_UV:     reg_rdata <= ADC_FS_UV;
                 REG_SCRATCH:       reg_rdata <= scratch;
                 REG_STATUS:        reg_rdata <= status;
@@ -246,7 +275,9 @@ module nsfpga_regs #(
                 REG_MAG0:          reg_rdata <= m96[31:0];
                 REG_MAG1:          reg_rdata <= m96[63:32];
                 REG_MAG2:          reg_rdata <= m96[95:64];
-                default:           reg_rdata <= 32'd0;
+                default:           reg_rdata <= (reg_addr >= REG_STAT_SUM_S_0 &&
+                                                 reg_addr <= REG_STAT_S4_2)
+                                                ? stat_words[32 * stat_index +: 32] : 32'd0;
             endcase
         end
     end

@@ -17,8 +17,9 @@ module nsfpga_top #(
     parameter CPR          = 460800,
     parameter DW           = 24,
     parameter NW           = 20,
-    parameter G            = 16,
-    parameter ITER         = 30,
+    parameter G            = 24,
+    parameter ITER         = 40,
+    parameter ZW           = 56,
     parameter PW           = 12,
     parameter ADC_FS_UV    = 10_000_000,
     parameter FIFO_DEPTH   = 16,
@@ -55,6 +56,8 @@ module nsfpga_top #(
     localparam QW   = 2 * DW - 1 + NW;
     localparam XW   = SW + G + 2 + PW;
     localparam MW   = XW + 2;
+    localparam U    = SW + G - 2;
+    localparam STW  = SW + PW + 2 * XW + 8 * (U + 2 + PW);
     localparam TW   = 32;           // tag: {flags, index}
     localparam TSW  = 48;
     localparam FW   = 8;
@@ -239,6 +242,7 @@ module nsfpga_top #(
     wire [PW:0]   acc_n;
     wire [31:0]   acc_heading;
     wire [MW-1:0] acc_magnitude;
+    wire [STW-1:0] acc_stats;
 
     count_to_angle #(.CPR(CPR), .CW(CW), .TW(SW)) u_angle (
         .clk(clk), .rst(rst),
@@ -267,14 +271,15 @@ module nsfpga_top #(
         end
     end
 
-    seek_accumulator #(.SW(SW), .G(G), .PW(PW), .ITER(ITER)) u_acc (
+    seek_accumulator #(.SW(SW), .G(G), .PW(PW), .ITER(ITER), .ZW(ZW), .U(U)) u_acc (
         .clk(clk), .rst(rst),
         .clear(acc_clear), .finish(acc_finish_go),
         .s_axis_tvalid(ang_valid), .s_axis_tready(ang_ready),
         .s_axis_angle(ang_theta), .s_axis_sum(ang_sum),
         .acc_x(acc_x), .acc_y(acc_y), .acc_n(acc_n),
         .heading(acc_heading), .magnitude(acc_magnitude),
-        .heading_valid(acc_heading_valid), .busy(acc_busy), .overflow(acc_overflow)
+        .heading_valid(acc_heading_valid), .busy(acc_busy), .overflow(acc_overflow),
+        .stats(acc_stats)
     );
 
     // ---------------------------------------------------------------- serial link
@@ -318,6 +323,7 @@ module nsfpga_top #(
     nsfpga_regs #(
         .CLK_HZ(CLK_HZ), .CPR(CPR), .CW(CW), .DW(DW), .NW(NW), .SW(SW), .QW(QW), .G(G),
         .ITER(ITER), .PW(PW), .XW(XW), .MW(MW), .ADC_FS_UV(ADC_FS_UV), .FW(FW), .TSW(TSW),
+        .U(U), .ZW(ZW), .STW(STW),
         .RECW(RECW), .LW(LW)
     ) u_regs (
         .clk(clk), .rst(rst),
@@ -337,7 +343,7 @@ module nsfpga_top #(
         .rec_valid(rec_valid), .rec_data(rec_data), .rec_level(rec_level), .rec_pop(rec_pop),
         .acc_busy(acc_busy), .acc_heading_valid(acc_heading_valid), .acc_overflow(acc_overflow),
         .acc_x(acc_x), .acc_y(acc_y), .acc_n(acc_n),
-        .acc_heading(acc_heading), .acc_magnitude(acc_magnitude)
+        .acc_heading(acc_heading), .acc_magnitude(acc_magnitude), .acc_stats(acc_stats)
     );
 
     // Outputs of the blocks that this version of the core does not use yet.

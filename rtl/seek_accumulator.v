@@ -1,49 +1,77 @@
-// seek_accumulator: Fourier sums of one seek with a single time-multiplexed CORDIC, and the
-// on-chip heading by vectoring those sums.
+// seek_accumulator: the sufficient statistics of an exact least-squares fit of one seek,
+// with a single time-multiplexed CORDIC, and the on-chip heading by vectoring.
 //
 // Function
-//   Per record (theta = s_axis_angle, S = s_axis_sum): the CORDIC rotates (S << G, 0) by theta,
-//   then X += x_out, Y += y_out, n += 1. So X ~ K 2^G sum S cos theta, Y ~ K 2^G sum S sin theta.
-//   finish: once no rotation is in flight, the same CORDIC vectors (X, Y):
-//     heading   = atan2(Y, X), u32 turn fraction in [0, 2^32)
+//   Fit model (t = theta, y = gyro rate): y = c0 + a1 cos t + b1 sin t + a2 cos 2t + b2 sin 2t
+//   on arbitrary (non-uniform) angles. For the design matrix [1, cos t, sin t, cos 2t, sin 2t]
+//   the Gram matrix needs n and sum cos kt, sum sin kt for k = 1..4 (products reduce by trig
+//   identities, e.g. cos t cos 2t = (cos t + cos 3t) / 2), the right-hand side sum S and
+//   sum S cos kt, sum S sin kt for k = 1, 2 (S = window sum). Per record (theta, S) the CORDIC
+//   does six rotations, in this order, each accumulated as it completes:
+//     op 0: (S << G, 0) by theta    ->  X  += x, Y  += y   (X ~ K 2^G sum S cos t, ...)
+//     op 1: (S << G, 0) by 2 theta  ->  X2 += x, Y2 += y
+//     op k + 1, k = 1..4: (2^U, 0) by k theta -> Ck += x, Sk += y (Ck ~ K 2^U sum cos kt)
+//   k theta is computed mod 2^32 exactly (shift / add of the u32 angle). With op 5 also
+//   n += 1 and SUMS += S (plain, exact). The unit 2^U has, for U = SW + G - 2, half the scale
+//   of a full-scale S << G; the gain K = prod sqrt(1 + 2^-2i) ~ 1.6468 (see cordic.v) is common
+//   to all rotated sums and is not compensated. nsfpga.model.accumulator solves the 5x5 normal
+//   equations from these sums (fit); its accumulate computes every sum bit for bit.
+//   finish: once no record is in flight, the same CORDIC vectors (X, Y):
+//     heading   = atan2(Y, X), u32 turn fraction in [0, 2^32) (uniform-formula heading)
 //     magnitude = K |(X, Y)| ~ K^2 2^G |sum S e^(j theta)|
-//   For gyro samples y = R + A cos(theta - psi) the heading is psi, the angle where the gyro
-//   output peaks. K = prod sqrt(1 + 2^-2i) ~ 1.6468 (see cordic.v), not compensated.
-//   Only CWID = XW + 2 bits are built, once: the rotation of S << G in the wide core is bit
-//   identical to a rotation in a narrower core (floor shifts do not depend on the width).
-//   nsfpga.model.accumulator.accumulate computes the same numbers bit for bit.
+//   For gyro samples y = R + A cos(theta - psi) the heading is psi, where the output peaks.
+//   Only CWID = XW + 2 bits are built, once: a rotation in the wide core is bit identical to
+//   a rotation in a narrower core (floor shifts do not depend on the width).
 //
 // Protocol
-//   clear  (pulse) zeroes X, Y, n, heading_valid, overflow and cancels a pending finish. An
-//          operation still in flight in the CORDIC is discarded when it completes. A record
-//          accepted at the same edge as clear belongs to the new seek. clear wins over finish.
-//   finish (pulse) clears heading_valid, waits until the rotation in flight (if any) is
+//   clear  (pulse) zeroes all sums, n, heading_valid, overflow and cancels a pending finish.
+//          A record still being rotated is abandoned (its remaining rotations are not done,
+//          the operation in flight is discarded when it completes). A record accepted at the
+//          same edge as clear belongs to the new seek. clear wins over finish.
+//   finish (pulse) clears heading_valid, waits until the record in flight (if any) is fully
 //          accumulated, then vectors (X, Y); heading_valid (a level) rises with the result.
 //          s_axis_tready is low from the edge after finish until the vectoring is done.
 //          Records arriving after that are accumulated on top (clear starts a new seek).
 //   Capacity: at most 2^PW records. A record arriving when n = 2^PW is taken and dropped,
 //          and sets overflow (sticky until clear or rst).
-//   busy   high while a rotation or a vectoring is in flight or a finish is pending.
+//   busy   high while a record or a vectoring is in flight or a finish is pending.
 //
-// Timing
-//   A record accepted at edge E0 enters the CORDIC at E0; X, Y, n are updated at edge
-//   E0 + ITER + 2 and s_axis_tready is high again the clock after: one record per
-//   ITER + 3 clocks (33 for ITER = 30). After finish is sampled with nothing in flight,
-//   heading, magnitude and heading_valid are registered ITER + 3 edges later.
+// Timing (T = ITER + 3, one CORDIC operation)
+//   A record accepted at edge E0 enters the CORDIC at E0 (op 0); op j enters at E0 + j T and
+//   its result is accumulated at E0 + j T + ITER + 2. X, Y update at E0 + ITER + 2; the last
+//   sums (C4, S4), n and SUMS at E0 + 6 T - 1; s_axis_tready is high again the clock after:
+//   one record per 6 T = 6 (ITER + 3) clocks (258 for ITER = 40). After finish is sampled
+//   with nothing in flight, heading, magnitude and heading_valid are registered T edges later.
 //
-// Number formats (docs/fixed-point.md)
-//   S          s(SW) window sum
-//   S << G     s(SW + G), sign-extended to the CORDIC width s(CWID)
-//   X, Y       s(XW), XW = SW + G + 2 + PW: |x_out| <= K 2^(SW-1+G) (+ a few LSB) < 2^(SW+G),
-//              so 2^PW of them stay below 2^(XW-2) in magnitude
-//   heading    u32 turn fraction
-//   magnitude  u(CWID); |(X, Y)| < sqrt(2) 2^(XW-1) fits the CORDIC's W-2 = XW bit input rule
+// Number formats (docs/fixed-point.md), no overflow for 2^PW records at full scale:
+//   S          s(SW) window sum, |S| <= 2^(SW-1)
+//   S << G     s(SW + G), sign-extended to s(CWID); fits the CORDIC's CWID - 2 bit input rule
+//   X, Y, X2, Y2  s(XW), XW = SW + G + 2 + PW: one rotation output is at most
+//              K 2^(SW-1+G) + sqrt(2) K ITER < 2^(SW+G) in magnitude (K < 1.65, ITER <= 64,
+//              SW + G >= 12), so 2^PW of them stay below 2^(SW+G+PW) = 2^(XW-2)
+//   Ck, Sk     s(UW), UW = U + 2 + PW: one output is at most K 2^U + sqrt(2) K ITER < 2^(U+1)
+//              (needs 0.35 2^U > 2.33 ITER: U >= 9 for ITER <= 64), so 2^PW of them stay
+//              below 2^(U+1+PW) = 2^(UW-1). 2^U fits the input rule for U <= SW + G + PW;
+//              UW <= XW needs U <= SW + G.
+//   SUMS       s(SSW), SSW = SW + PW: |sum| <= 2^PW 2^(SW-1) = 2^(SSW-1), the negative end
+//              exactly representable (the positive end is 2^PW (2^(SW-1) - 1))
+//   heading    u32 turn fraction (the ZW-bit CORDIC angle rounded half up)
+//   magnitude  u(CWID); |(X, Y)| < sqrt(2) 2^(XW-2) fits the CORDIC input rule
+//
+// stats[STW-1:0], STW = SSW + 2 XW + 8 UW, fields from bit 0 upwards (all signed):
+//   SUMS (SSW), X2 (XW), Y2 (XW), C1, S1, C2, S2, C3, S3, C4, S4 (UW each)
+//   i.e. SUMS = stats[SSW-1:0], X2 = stats[SSW+XW-1:SSW], ..., S4 = stats[STW-1:STW-UW].
+//   Defaults: SSW = 56, XW = 82, UW = 80, STW = 860.
 //
 // Parameters
 //   SW    window sum width          G     guard bits (S is shifted left by G)
 //   PW    log2 of the record capacity ITER  CORDIC micro-rotations
+//   ZW    internal CORDIC angle width (32 .. 64); the iterative core (PIPELINED = 0) is
+//         used: the operations of a record are sequential, a pipeline would only add area
+//   U     unit exponent of the constant vector (2^U, 0), 9 <= U <= SW + G
 //   XW    accumulator width, SW + G + 2 + PW (leave at the default)
 //   CWID  CORDIC width, XW + 2 (leave at the default)
+//   STW   stats width, SW + PW + 2 XW + 8 (U + 2 + PW) (leave at the default)
 //
 // Ports
 //   clk, rst                 clock, synchronous active-high reset (same state as clear)
@@ -53,6 +81,7 @@
 //   s_axis_sum[SW-1:0]       S, signed window sum
 //   acc_x, acc_y[XW-1:0]     X, Y (signed)
 //   acc_n[PW:0]              records accumulated (0 .. 2^PW)
+//   stats[STW-1:0]           the other sums, packed as above
 //   heading[31:0]            atan2(Y, X), valid while heading_valid
 //   magnitude[CWID-1:0]      K |(X, Y)|, valid while heading_valid
 //   heading_valid            level: set when the vectoring finished, cleared by clear/finish
@@ -62,11 +91,14 @@
 
 module seek_accumulator #(
     parameter SW   = 44,
-    parameter G    = 16,
+    parameter G    = 24,
     parameter PW   = 12,
-    parameter ITER = 30,
+    parameter ITER = 40,
+    parameter ZW   = 56,
+    parameter U    = SW + G - 2,
     parameter XW   = SW + G + 2 + PW,
-    parameter CWID = XW + 2
+    parameter CWID = XW + 2,
+    parameter STW  = SW + PW + 2 * XW + 8 * (U + 2 + PW)
 ) (
     input  wire                   clk,
     input  wire                   rst,
@@ -79,6 +111,7 @@ module seek_accumulator #(
     output wire signed [XW-1:0]   acc_x,
     output wire signed [XW-1:0]   acc_y,
     output wire        [PW:0]     acc_n,
+    output wire        [STW-1:0]  stats,
     output wire        [31:0]     heading,
     output wire        [CWID-1:0] magnitude,
     output wire                   heading_valid,
@@ -86,15 +119,28 @@ module seek_accumulator #(
     output wire                   overflow
 );
 
-    localparam [1:0] S_IDLE = 2'd0;
-    localparam [1:0] S_ROT  = 2'd1;
-    localparam [1:0] S_VEC  = 2'd2;
+    localparam integer UW  = U + 2 + PW;
+    localparam integer SSW = SW + PW;
+
+    localparam [1:0] S_IDLE   = 2'd0;
+    localparam [1:0] S_ROT    = 2'd1;
+    localparam [1:0] S_LAUNCH = 2'd2;
+    localparam [1:0] S_VEC    = 2'd3;
+
+    localparam [2:0] OP_LAST = 3'd5;
 
     reg        [1:0]      state;
+    reg        [2:0]      op;
     reg                   fin_pend;
     reg                   discard;
+    reg        [31:0]     theta_r;
+    reg signed [SW-1:0]   sum_r;
     reg signed [XW-1:0]   x_acc;
     reg signed [XW-1:0]   y_acc;
+    reg signed [XW-1:0]   x2_acc;
+    reg signed [XW-1:0]   y2_acc;
+    reg signed [UW-1:0]   c1_acc, s1_acc, c2_acc, s2_acc, c3_acc, s3_acc, c4_acc, s4_acc;
+    reg signed [SSW-1:0]  sums_acc;
     reg        [PW:0]     n_acc;
     reg        [31:0]     head_r;
     reg        [CWID-1:0] mag_r;
@@ -107,31 +153,58 @@ module seek_accumulator #(
     wire signed [CWID-1:0] c_m_y;
     wire        [31:0]     c_m_z;
 
-    wire idle = (state == S_IDLE);
-    wire full = n_acc[PW];
+    wire idle   = (state == S_IDLE);
+    wire launch = (state == S_LAUNCH);
+    wire full   = n_acc[PW];
 
-    wire signed [CWID-1:0] rot_x = {{(CWID - SW - G){s_axis_sum[SW-1]}}, s_axis_sum, {G{1'b0}}};
-    wire signed [CWID-1:0] vec_x = {{(CWID - XW){x_acc[XW-1]}}, x_acc};
-    wire signed [CWID-1:0] vec_y = {{(CWID - XW){y_acc[XW-1]}}, y_acc};
+    wire signed [CWID-1:0] rot_in  = {{(CWID - SW - G){s_axis_sum[SW-1]}}, s_axis_sum, {G{1'b0}}};
+    wire signed [CWID-1:0] rot_reg = {{(CWID - SW - G){sum_r[SW-1]}}, sum_r, {G{1'b0}}};
+    wire signed [CWID-1:0] unit    = {{(CWID - 1){1'b0}}, 1'b1} << U;
+    wire signed [CWID-1:0] vec_x   = {{(CWID - XW){x_acc[XW-1]}}, x_acc};
+    wire signed [CWID-1:0] vec_y   = {{(CWID - XW){y_acc[XW-1]}}, y_acc};
+
+    // k theta mod 2^32 for the operation being launched from the registers (op 1 .. 5).
+    wire [31:0] theta2 = {theta_r[30:0], 1'b0};
+    wire [31:0] theta3 = theta_r + theta2;
+    wire [31:0] theta4 = {theta_r[29:0], 2'b00};
+
+    reg signed [CWID-1:0] op_x;
+    reg        [31:0]     op_z;
+    always @(*) begin
+        op_x = unit;
+        case (op)
+            3'd1:    begin op_x = rot_reg; op_z = theta2; end
+            3'd2:    op_z = theta_r;
+            3'd3:    op_z = theta2;
+            3'd4:    op_z = theta3;
+            default: op_z = theta4;
+        endcase
+    end
 
     wire rec_take  = idle && !fin_pend && c_s_tready && s_axis_tvalid;
-    wire c_s_valid = idle && c_s_tready && (fin_pend || (s_axis_tvalid && !full));
+    wire c_s_valid = c_s_tready && (launch || (idle && (fin_pend || (s_axis_tvalid && !full))));
 
-    // Rotation outputs fit in XW bits (header); the vectoring leaves y ~ 0 unused.
+    wire signed [CWID-1:0] c_s_x = launch ? op_x : (fin_pend ? vec_x : rot_in);
+    wire signed [CWID-1:0] c_s_y = (idle && fin_pend) ? vec_y : {CWID{1'b0}};
+    wire        [31:0]     c_s_z = launch ? op_z : s_axis_angle;
+
+    // Rotation outputs fit in XW (S) or UW (unit) bits (header); vectoring leaves y ~ 0 unused.
     wire unused_cordic = &{1'b0, c_m_x[CWID-1:XW], c_m_y[CWID-1:XW], 1'b0};
 
     cordic #(
-        .W    (CWID),
-        .ITER (ITER)
+        .W         (CWID),
+        .ITER      (ITER),
+        .ZW        (ZW),
+        .PIPELINED (0)
     ) u_cordic (
         .clk           (clk),
         .rst           (rst),
         .s_axis_tvalid (c_s_valid),
         .s_axis_tready (c_s_tready),
-        .s_axis_mode   (fin_pend),
-        .s_axis_x      (fin_pend ? vec_x : rot_x),
-        .s_axis_y      (fin_pend ? vec_y : {CWID{1'b0}}),
-        .s_axis_z      (s_axis_angle),
+        .s_axis_mode   (idle && fin_pend),
+        .s_axis_x      (c_s_x),
+        .s_axis_y      (c_s_y),
+        .s_axis_z      (c_s_z),
         .m_axis_tvalid (c_m_tvalid),
         .m_axis_tready (1'b1),
         .m_axis_x      (c_m_x),
@@ -143,19 +216,39 @@ module seek_accumulator #(
     assign acc_x         = x_acc;
     assign acc_y         = y_acc;
     assign acc_n         = n_acc;
+    assign stats         = {s4_acc, c4_acc, s3_acc, c3_acc, s2_acc, c2_acc, s1_acc, c1_acc,
+                            y2_acc, x2_acc, sums_acc};
     assign heading       = head_r;
     assign magnitude     = mag_r;
     assign heading_valid = hv_r;
     assign busy          = !idle || fin_pend;
     assign overflow      = ovf_r;
 
+    wire signed [UW-1:0]  c_m_xu  = c_m_x[UW-1:0];
+    wire signed [UW-1:0]  c_m_yu  = c_m_y[UW-1:0];
+    wire signed [SSW-1:0] sum_ext = {{PW{sum_r[SW-1]}}, sum_r};
+
     always @(posedge clk) begin
         if (rst) begin
             state    <= S_IDLE;
+            op       <= 3'd0;
             fin_pend <= 1'b0;
             discard  <= 1'b0;
+            theta_r  <= 32'd0;
+            sum_r    <= {SW{1'b0}};
             x_acc    <= {XW{1'b0}};
             y_acc    <= {XW{1'b0}};
+            x2_acc   <= {XW{1'b0}};
+            y2_acc   <= {XW{1'b0}};
+            c1_acc   <= {UW{1'b0}};
+            s1_acc   <= {UW{1'b0}};
+            c2_acc   <= {UW{1'b0}};
+            s2_acc   <= {UW{1'b0}};
+            c3_acc   <= {UW{1'b0}};
+            s3_acc   <= {UW{1'b0}};
+            c4_acc   <= {UW{1'b0}};
+            s4_acc   <= {UW{1'b0}};
+            sums_acc <= {SSW{1'b0}};
             n_acc    <= {(PW + 1){1'b0}};
             head_r   <= 32'd0;
             mag_r    <= {CWID{1'b0}};
@@ -164,23 +257,55 @@ module seek_accumulator #(
         end else begin
             case (state)
                 S_IDLE: begin
-                    if (c_s_valid && c_s_tready) begin
+                    if (c_s_valid) begin
                         state    <= fin_pend ? S_VEC : S_ROT;
                         fin_pend <= 1'b0;
+                        op       <= 3'd0;
+                        theta_r  <= s_axis_angle;
+                        sum_r    <= s_axis_sum;
                     end
                     if (rec_take && full) ovf_r <= 1'b1;
                 end
+                S_LAUNCH: state <= S_ROT;
                 S_ROT: begin
                     if (c_m_tvalid) begin
-                        state <= S_IDLE;
-                        if (!discard) begin
-                            x_acc <= x_acc + c_m_x[XW-1:0];
-                            y_acc <= y_acc + c_m_y[XW-1:0];
-                            n_acc <= n_acc + 1'b1;
+                        if (discard) begin
+                            state <= S_IDLE;
+                        end else begin
+                            state <= (op == OP_LAST) ? S_IDLE : S_LAUNCH;
+                            op    <= op + 1'b1;
+                            case (op)
+                                3'd0: begin
+                                    x_acc <= x_acc + c_m_x[XW-1:0];
+                                    y_acc <= y_acc + c_m_y[XW-1:0];
+                                end
+                                3'd1: begin
+                                    x2_acc <= x2_acc + c_m_x[XW-1:0];
+                                    y2_acc <= y2_acc + c_m_y[XW-1:0];
+                                end
+                                3'd2: begin
+                                    c1_acc <= c1_acc + c_m_xu;
+                                    s1_acc <= s1_acc + c_m_yu;
+                                end
+                                3'd3: begin
+                                    c2_acc <= c2_acc + c_m_xu;
+                                    s2_acc <= s2_acc + c_m_yu;
+                                end
+                                3'd4: begin
+                                    c3_acc <= c3_acc + c_m_xu;
+                                    s3_acc <= s3_acc + c_m_yu;
+                                end
+                                default: begin
+                                    c4_acc <= c4_acc + c_m_xu;
+                                    s4_acc <= s4_acc + c_m_yu;
+                                    sums_acc <= sums_acc + sum_ext;
+                                    n_acc    <= n_acc + 1'b1;
+                                end
+                            endcase
                         end
                     end
                 end
-                S_VEC: begin
+                default: begin
                     if (c_m_tvalid) begin
                         state <= S_IDLE;
                         if (!discard) begin
@@ -190,7 +315,6 @@ module seek_accumulator #(
                         end
                     end
                 end
-                default: state <= S_IDLE;
             endcase
 
             if (c_m_tvalid) discard <= 1'b0;
@@ -198,11 +322,23 @@ module seek_accumulator #(
             if (clear) begin
                 x_acc    <= {XW{1'b0}};
                 y_acc    <= {XW{1'b0}};
+                x2_acc   <= {XW{1'b0}};
+                y2_acc   <= {XW{1'b0}};
+                c1_acc   <= {UW{1'b0}};
+                s1_acc   <= {UW{1'b0}};
+                c2_acc   <= {UW{1'b0}};
+                s2_acc   <= {UW{1'b0}};
+                c3_acc   <= {UW{1'b0}};
+                s3_acc   <= {UW{1'b0}};
+                c4_acc   <= {UW{1'b0}};
+                s4_acc   <= {UW{1'b0}};
+                sums_acc <= {SSW{1'b0}};
                 n_acc    <= {(PW + 1){1'b0}};
                 hv_r     <= 1'b0;
                 ovf_r    <= 1'b0;
                 fin_pend <= 1'b0;
-                if ((!idle && !c_m_tvalid) || (idle && fin_pend)) discard <= 1'b1;
+                if (launch || (state == S_ROT && c_m_tvalid)) state <= S_IDLE;
+                if ((!idle && !launch && !c_m_tvalid) || (idle && fin_pend)) discard <= 1'b1;
             end else if (finish) begin
                 fin_pend <= 1'b1;
                 hv_r     <= 1'b0;

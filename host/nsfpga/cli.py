@@ -122,6 +122,17 @@ def build_parser() -> argparse.ArgumentParser:
         help="encoder counts per revolution (theta = 2 pi * encoder / N); default: the "
         "file's '# cpr=' metadata, else 460800",
     )
+    from nsfpga.engines import DEFAULT_ENGINE, ENGINE_HELP, ENGINES
+
+    fit.add_argument(
+        "--engine",
+        choices=ENGINES,
+        default=DEFAULT_ENGINE,
+        help="who evaluates the on-chip heading formula on the file's windows: float64, the "
+        "bit-exact model of the FPGA datapath, or the Verilated RTL (default: %(default)s; "
+        "see 'engines' below)",
+    )
+    fit.epilog = ENGINE_HELP
     fit.set_defaults(func=_cmd_fit)
 
     seek = sub.add_parser(
@@ -255,6 +266,7 @@ def _meta_float(meta: dict[str, str], key: str) -> float | None:
 
 
 def _cmd_fit(args: argparse.Namespace) -> int:
+    from nsfpga.engines import engine_text, run_engine
     from nsfpga.estimators import fit_ls
     from nsfpga.records import read_records
     from nsfpga.report import build_result, json_report, text_report
@@ -264,6 +276,10 @@ def _cmd_fit(args: argparse.Namespace) -> int:
         fit = fit_ls(records.theta_rad, records.gyro_v)
     except InputError as exc:
         raise InputError(f"{args.file}: {exc}") from None
+    engine = run_engine(
+        args.engine, records, fit.heading_deg,
+        progress=lambda msg: print(f"{PROG}: {msg}", file=sys.stderr, flush=True),
+    )
     result = build_result(
         fit,
         source="file",
@@ -273,8 +289,9 @@ def _cmd_fit(args: argparse.Namespace) -> int:
         truth_heading_deg=_meta_float(records.meta, "truth_heading_deg"),
         complete=records.complete,
         status=records.status,
+        **engine,
     )
-    out = json_report(result) + "\n" if args.json else text_report(result)
+    out = json_report(result) + "\n" if args.json else text_report(result) + engine_text(result)
     sys.stdout.write(out)
     sys.stdout.flush()
     return 0

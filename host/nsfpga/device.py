@@ -29,6 +29,9 @@ class DeviceInfo:
     sample_width: int
     adc_fs_v: float
     version: int
+    unit_exp: int = 0  # U: the accumulator's unit vector is 2^U
+    position_bits: int = 12
+    angle_bits: int = 32
 
     @property
     def lsb_v(self) -> float:
@@ -63,6 +66,7 @@ class Accumulated:
     n: int
     heading_raw: int
     magnitude: int
+    stats: dict[str, int] | None = None  # the exact least-squares sums (STAT_ registers)
 
     @property
     def heading_deg(self) -> float:
@@ -143,15 +147,17 @@ class Device:
 
     # -------------------------------------------------------------- instrument
     def identify(self) -> DeviceInfo:
-        words = self.read(A["ID"], 6)
+        words = self.read(A["ID"], 8)
         if words[0] != regmap.ID_MAGIC:
             raise DeviceError(f"not an nsfpga instrument (ID register reads 0x{words[0]:08X})")
-        caps = words[4]
+        caps, caps2 = words[4], words[A["CAPS2"]]
         return DeviceInfo(
             version=words[1], clk_hz=words[2], cpr=words[3],
             iterations=caps & 0xFF, guard_bits=(caps >> 8) & 0xFF,
             sum_width=(caps >> 16) & 0xFF, sample_width=(caps >> 24) & 0xFF,
-            adc_fs_v=words[5] * 1e-6,
+            adc_fs_v=words[A["ADC_FS_UV"]] * 1e-6,
+            unit_exp=caps2 & 0xFF, position_bits=(caps2 >> 8) & 0xFF,
+            angle_bits=(caps2 >> 16) & 0xFF,
         )
 
     def status(self) -> int:
@@ -176,7 +182,16 @@ class Device:
 
     def accumulated(self) -> Accumulated:
         w = self.read(A["ACC_X0"], A["MAG2"] - A["ACC_X0"] + 1)
+        first = A[regmap.STAT_REGISTERS[0].name]
+        total = len(regmap.STAT_REGISTERS)
+        words: list[int] = []
+        while len(words) < total:
+            words += self.read(first + len(words), min(16, total - len(words)))
+        stats, pos = {}, 0
+        for name, count, _doc in regmap.STAT_FIELDS:
+            stats[name.lower()] = _signed(_join(words[pos:pos + count]), 32 * count)
+            pos += count
         return Accumulated(
             x=_signed(_join(w[0:3]), 96), y=_signed(_join(w[3:6]), 96), n=w[6],
-            heading_raw=w[7], magnitude=_join(w[8:11]),
+            heading_raw=w[7], magnitude=_join(w[8:11]), stats=stats,
         )

@@ -33,6 +33,30 @@ class Bit:
     doc: str
 
 
+# The exact least-squares sums of the seek accumulator (its stats bus), each field read as
+# sign-extended 32-bit words, least significant first: (name, words, meaning).
+STAT_FIELDS: tuple[tuple[str, int, str], ...] = (
+    ("SUM_S", 2, "sum S"),
+    ("X2", 3, "K 2^G sum S cos 2 theta"),
+    ("Y2", 3, "K 2^G sum S sin 2 theta"),
+    *((f"{cs}{k}", 3, f"K 2^U sum {'cos' if cs == 'C' else 'sin'} {k} theta")
+      for k in range(1, 5) for cs in ("C", "S")),
+)
+STAT_BASE = 0x50
+
+
+def _stat_registers() -> tuple[Register, ...]:
+    regs, addr = [], STAT_BASE
+    for name, words, doc in STAT_FIELDS:
+        for w in range(words):
+            regs.append(Register(f"STAT_{name}_{w}", addr, "ro",
+                                 f"{doc}, bits [{32 * w + 31}:{32 * w}]"))
+            addr += 1
+    return tuple(regs)
+
+
+STAT_REGISTERS = _stat_registers()
+
 REGISTERS: tuple[Register, ...] = (
     Register("ID", 0x00, "ro", 'Magic 0x4E534647 ("NSFG")'),
     Register("VERSION", 0x01, "ro", "Core version, major << 16 | minor"),
@@ -41,6 +65,8 @@ REGISTERS: tuple[Register, ...] = (
     Register("CAPS", 0x04, "ro",
              "[7:0] CORDIC iterations, [15:8] guard bits G, [23:16] window-sum width SW, "
              "[31:24] sample width DW"),
+    Register("CAPS2", 0x07, "ro",
+             "[7:0] unit exponent U, [15:8] position bits PW, [23:16] CORDIC angle bits ZW"),
     Register("ADC_FS_UV", 0x05, "ro",
              "ADC full scale in microvolts (sample 2^(DW-1) = full scale)"),
     Register("SCRATCH", 0x06, "rw", "Free for the host (link test)"),
@@ -77,6 +103,7 @@ REGISTERS: tuple[Register, ...] = (
     Register("MAG0", 0x38, "ro", "K |(X, Y)| [31:0]"),
     Register("MAG1", 0x39, "ro", "K |(X, Y)| [63:32]"),
     Register("MAG2", 0x3A, "ro", "K |(X, Y)| [95:64]"),
+    *STAT_REGISTERS,
     Register("REC_LEVEL", 0x40, "ro", "Records waiting in the FIFO"),
     Register("REC_0", 0x41, "ro", "Head record: [31:16] index, [15:0] flags"),
     Register("REC_1", 0x42, "ro", "Head record: encoder count at the window centre"),

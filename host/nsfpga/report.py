@@ -166,6 +166,10 @@ def text_report(result: Mapping[str, Any]) -> str:
         lines.append(f"host formula       {format_dms(host, 3)}   = {host:.6f} deg (float64)")
     if der["onchip_minus_host_arcsec"] is not None:
         lines.append(f"on-chip - host     {_arcsec(der['onchip_minus_host_arcsec'])}")
+    exact = _num(result.get("onchip_exact_heading_deg"))
+    if exact is not None:
+        lines.append(f"exact LS, chip sums {format_dms(exact, 3)}  = {exact:.6f} deg "
+                     "(normal equations from the on-chip sums)")
     truth = _num(result.get("truth_heading_deg"))
     if truth is not None:
         lines.append(f"truth (simulated)  {format_dms(truth)}   = {truth:.6f} deg")

@@ -18,9 +18,10 @@ from typing import Any
 import numpy as np
 
 from nsfpga import regmap
-from nsfpga.device import Device, DeviceInfo, Record
+from nsfpga.device import Accumulated, Device, DeviceInfo, Record
 from nsfpga.errors import DeviceError, InputError
 from nsfpga.estimators import fit_ls, fourier_heading, wrap_deg_diff
+from nsfpga.model import accumulator
 from nsfpga.records import RecordWriter
 from nsfpga.report import json_report, text_report
 from nsfpga.transport import open_port
@@ -66,6 +67,7 @@ class SeekResult:
     complete: bool = False
     reason: str = ""
     onchip_heading_deg: float | None = None
+    onchip_exact_heading_deg: float | None = None
 
 
 def step_registers(cpr: int, positions: int) -> tuple[int, int]:
@@ -138,7 +140,9 @@ def run_seek(dev: Device, info: DeviceInfo, positions: int, timing: Timing,
                 result.reason = "the on-chip heading did not become valid"
                 return result
             time.sleep(0.002)
-        result.onchip_heading_deg = dev.accumulated().heading_deg
+        acc = dev.accumulated()
+        result.onchip_heading_deg = acc.heading_deg
+        result.onchip_exact_heading_deg = exact_heading_deg(acc, info)
         result.complete = True
         return result
     except DeviceError as exc:
@@ -152,6 +156,20 @@ def run_seek(dev: Device, info: DeviceInfo, positions: int, timing: Timing,
         raise
 
 
+def exact_heading_deg(acc: Accumulated, info: DeviceInfo) -> float | None:
+    """The heading of the exact least-squares fit (bias + fundamental) solved on the host
+    from the sums the accumulator built on chip, at the actual encoder angles."""
+    if acc.stats is None or acc.n < 4:
+        return None
+    res = dict(acc.stats, n=acc.n, acc_x=acc.x, acc_y=acc.y)
+    try:
+        fit = accumulator.fit(res, g=info.guard_bits, u=info.unit_exp, iters=info.iterations,
+                              sw=info.sum_width, second_harmonic=False)
+    except ZeroDivisionError:
+        return None
+    return math.degrees(fit["heading"]) % 360.0
+
+
 def evaluate(result: SeekResult, info: DeviceInfo) -> dict[str, Any]:
     """The host's fit and the cross-check of the on-chip heading."""
     recs = result.records
@@ -161,6 +179,10 @@ def evaluate(result: SeekResult, info: DeviceInfo) -> dict[str, Any]:
     fit = fit_ls(theta, gyro_v)
     out: dict[str, Any] = fit.as_dict()
     out["onchip_heading_deg"] = result.onchip_heading_deg
+    out["onchip_exact_heading_deg"] = result.onchip_exact_heading_deg
+    if result.onchip_exact_heading_deg is not None:
+        out["onchip_exact_minus_host_arcsec"] = wrap_deg_diff(
+            result.onchip_exact_heading_deg, out["heading_deg"]) * 3600.0
     host_formula, _, _ = fourier_heading(theta, np.array([r.sum_y for r in recs], dtype=float))
     out["host_formula_heading_deg"] = host_formula
     if result.onchip_heading_deg is not None:

@@ -29,7 +29,14 @@ def test_rtl_decodes_every_register() -> None:
     """Every register of the map appears in the RTL decode (a read case or a write case)."""
     text = (ROOT / "rtl" / "nsfpga_regs.v").read_text()
     for reg in regmap.REGISTERS:
+        if reg in regmap.STAT_REGISTERS:
+            continue
         assert re.search(rf"\bREG_{reg.name}\b", text), reg.name
+    # the stats region is decoded as one contiguous range of words
+    stat = [r.addr for r in regmap.STAT_REGISTERS]
+    assert stat == list(range(stat[0], stat[0] + len(stat)))
+    first, last = regmap.STAT_REGISTERS[0].name, regmap.STAT_REGISTERS[-1].name
+    assert f"REG_{first}" in text and f"REG_{last}" in text
     for b in regmap.BITS:
         if b.register in ("CTRL", "STATUS"):
             assert re.search(rf"\bBIT_{b.register}_{b.name}\b", text), b.name

@@ -166,6 +166,38 @@ async def constant_m_in_simulator(dut) -> None:
     assert int(dut.SH.value) == sh
 
 
+@cocotb.test()
+async def exhaustive_stream(dut) -> None:
+    """Every count 0 .. CPR-1 streamed one per clock (valid and ready high): each angle
+    equals the model and is within 1 LSB of count 2^32 / CPR. Verilator (and small CPR)
+    sweep all counts; Icarus a strided subset of a large CPR (plus the last counts)."""
+    cpr, _ = params()
+    stride = 1 if "verilator" in cocotb.SIM_NAME.lower() or cpr <= 20000 else 37
+    counts = list(range(0, cpr, stride)) + list(range(max(0, cpr - 3), cpr))
+    await reset(dut)
+    dut.m_axis_tready.value = 1
+    dut.s_axis_tuser.value = 0
+    got: list[int] = []
+    total = len(counts) + LATENCY
+    for k in range(total):
+        await FallingEdge(dut.clk)
+        if k >= LATENCY:
+            assert dut.m_axis_tvalid.value == 1
+            got.append(int(dut.m_axis_angle.value))
+        if k < len(counts):
+            dut.s_axis_tvalid.value = 1
+            dut.s_axis_count.value = counts[k]
+        else:
+            dut.s_axis_tvalid.value = 0
+    c = np.array(counts, dtype=np.int64)
+    theta = np.array(got, dtype=object)
+    assert np.array_equal(theta.astype(np.int64), am.count_to_angle(c, cpr))
+    err = theta * cpr - c.astype(object) * am.TURN  # exact: (theta - count 2^32 / CPR) CPR
+    worst = max(abs(int(e)) for e in err) / cpr
+    dut._log.info(f"CPR {cpr}: {len(counts)} counts, worst error {worst:.4f} LSB")
+    assert worst <= 1.0
+
+
 @pytest.mark.parametrize("p", PARAM_SETS, ids=lambda p: "-".join(f"{k}{v}" for k, v in p.items())
                          or "default")
 def test_count_to_angle(sim: str, p: dict) -> None:

@@ -12,6 +12,7 @@ from cocotb.triggers import ClockCycles, ReadOnly, RisingEdge
 
 from hdl_runner import rtl_sources, run_block
 from nsfpga import regmap
+from nsfpga.model import accumulator as acc_model
 
 A = regmap.ADDR
 PARAMS = {"CLK_HZ": 12_345_678, "CPR": 460800, "ADC_FS_UV": 10_000_000}
@@ -40,9 +41,8 @@ async def reset(dut) -> None:
     for name in ("reg_wr", "reg_rd", "reg_addr", "reg_wdata", "seq_busy", "seq_done",
                  "seq_timeout", "seq_aborted", "pos_index", "enc_count", "enc_illegal_count",
                  "enc_homed", "enc_index_err_count", "adc_overruns", "adc_last", "rec_valid",
-                 "rec_data", "rec_level", "acc_busy",
-                 "acc_heading_valid", "acc_overflow", "acc_x", "acc_y", "acc_n", "acc_heading",
-                 "acc_magnitude"):
+                 "rec_data", "rec_level", "acc_busy", "acc_heading_valid", "acc_overflow",
+                 "acc_stats", "acc_x", "acc_y", "acc_n", "acc_heading", "acc_magnitude"):
         getattr(dut, name).value = 0
     dut.rst.value = 1
     await ClockCycles(dut.clk, 3)
@@ -201,6 +201,27 @@ async def accumulator_words(dut):
         assert join[0] == x & ((1 << 96) - 1) and join[1] == y & ((1 << 96) - 1)
         assert w[6] == n and w[7] == h
         assert w[8] | w[9] << 32 | w[10] << 64 == m
+
+
+@cocotb.test()
+async def stat_words(dut):
+    """The accumulator's stats bus reads back field by field, sign-extended."""
+    await reset(dut)
+    rng = random.Random(4)
+    w = acc_model.stat_widths(SW, G, PW)
+    for _ in range(5):
+        res = {f: rng.randrange(-(1 << (w[f] - 1)), 1 << (w[f] - 1))
+               for f in acc_model.STAT_FIELDS}
+        dut.acc_stats.value = acc_model.pack_stats(res, SW, G, PW)
+        for field, words, _doc in regmap.STAT_FIELDS:
+            got = 0
+            for k in range(words):
+                got |= await read(dut, A[f"STAT_{field}_{k}"]) << (32 * k)
+            bits = 32 * words
+            got = got - (1 << bits) if got >> (bits - 1) else got
+            assert got == res[field.lower()], field
+    caps2 = await read(dut, A["CAPS2"])
+    assert (caps2 & 0xFF, caps2 >> 8 & 0xFF) == (acc_model.default_u(SW, G), PW)
 
 
 def test_nsfpga_regs(sim: str) -> None:

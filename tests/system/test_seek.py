@@ -62,7 +62,10 @@ def test_seek_heading_within_bound(tmp_path: Path, heading: float, seed: int) ->
     # the on-chip heading equals the host's float64 evaluation of the same formula
     onchip_vs_host = angle_error_arcsec(out["onchip_heading_deg"],
                                         out["host_formula_heading_deg"])
-    assert abs(onchip_vs_host) < 1.0, f"on-chip vs float64: {onchip_vs_host:.3f} arcsec"
+    assert abs(onchip_vs_host) < 0.05, f"on-chip vs float64: {onchip_vs_host:.4f} arcsec"
+    # the exact least-squares fit solved from the on-chip sums equals the host's float64 fit
+    exact_vs_host = angle_error_arcsec(out["onchip_exact_heading_deg"], out["heading_deg"])
+    assert abs(exact_vs_host) < 0.05, f"exact fit from chip sums: {exact_vs_host:.4f} arcsec"
     # and the offline fit of the saved records reproduces the seek's heading
     fit = run_cli("fit", out["records_file"], "--json")
     assert fit.returncode == 0, fit.stderr
