@@ -79,6 +79,14 @@ def main() -> int:
             name = f"{'pipelined' if pipe else 'iterative'} W={w} ITER={it} ZW={zw}"
             print(f"{name:36s} | {lat:7d} {per:6d} | {e['lut']:9d} {e['ff']:6d} "
                   f"{e['carry']:6d} | {i['lut']:10d} {i['ff']:6d}")
+    print()
+    print("seek_accumulator, per position: 6 rotations (S by theta and 2 theta, the unit by "
+          "1..4 theta)")
+    for _w, it, _zw in configs:
+        lat, per = timing(it, 0)
+        plat, pper = timing(it, 1)
+        print(f"  ITER={it}: iterative core {6 * per} clocks per position (as built); "
+              f"a pipelined core issuing the 6 back to back would need {5 * pper + plat}")
     return 0
 
 
