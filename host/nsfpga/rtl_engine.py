@@ -9,20 +9,17 @@ reads back ``acc_x acc_y heading magnitude`` per seek.
 
 from __future__ import annotations
 
-import fcntl
 import hashlib
 import json
 import os
 import shutil
 import subprocess
-import tempfile
-import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 from nsfpga.errors import DeviceError
-from nsfpga.simulator import Progress, _tail, cache_root, repo_root, verilator_root
+from nsfpga.simulator import Progress, _tail, cached_build, repo_root, verilator_root
 
 BINARY_NAME = "nsfpga-acc"
 HARNESS_SOURCE = "harness/acc_main.cpp"
@@ -156,36 +153,9 @@ def build_harness(cfg: AccConfig, force: bool = False, progress: Progress | None
     say = progress or (lambda _msg: None)
     root = Path(root) if root is not None else repo_root()
     vroot = verilator_root()
-    cache = cache_root()
     digest = _digest(root, cfg, vroot)
-    final = cache / f"acc-{digest}"
-    binary = final / BINARY_NAME
-    if binary.is_file() and not force:
-        return binary
-    try:
-        cache.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise DeviceError(f"cannot create the build cache {cache}: {exc}") from exc
-    with open(cache / f"acc-{digest}.lock", "w") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        if binary.is_file() and not force:
-            return binary  # another process built it meanwhile
-        say(BUILD_MESSAGE)
-        t0 = time.monotonic()
-        work = Path(tempfile.mkdtemp(prefix=f".acc-{digest}-", dir=cache))
-        try:
-            _run_build(root, cfg, vroot, work)
-            os.chmod(work, 0o755)
-            if final.exists():
-                trash = Path(tempfile.mkdtemp(prefix=f".old-{digest}-", dir=cache))
-                os.rename(final, trash / "old")
-                shutil.rmtree(trash, ignore_errors=True)
-            os.rename(work, final)
-        finally:
-            if work.exists():
-                shutil.rmtree(work, ignore_errors=True)
-        say(f"RTL accumulator harness built in {time.monotonic() - t0:.0f} s: {binary}")
-    return binary
+    return cached_build("acc", digest, BINARY_NAME, BUILD_MESSAGE, "RTL accumulator harness",
+                        lambda work: _run_build(root, cfg, vroot, work), force, say)
 
 
 def _run_build(root: Path, cfg: AccConfig, vroot: Path, work: Path) -> None:

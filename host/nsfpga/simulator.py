@@ -231,25 +231,38 @@ def build_simulator(profile: SimProfile | None = None, force: bool = False,
     say = progress or (lambda _msg: None)
     root = Path(root) if root is not None else repo_root()
     vroot = verilator_root()
-    cache = cache_root()
     digest = _digest(root, profile, vroot)
-    final = cache / f"sim-{digest}"
-    binary = final / BINARY_NAME
+    return cached_build("sim", digest, BINARY_NAME, BUILD_MESSAGE, "simulated instrument",
+                        lambda work: _run_build(root, profile, vroot, work), force, say)
+
+
+def cached_build(kind: str, digest: str, binary_name: str, message: str, label: str,
+                 build: Callable[[Path], None], force: bool = False,
+                 say: Progress | None = None) -> Path:
+    """A Verilated program built once into ``<cache>/<kind>-<digest>/``; its binary.
+
+    ``build(work)`` builds into a fresh folder that is renamed into place when it succeeds
+    (under a file lock, so concurrent callers build it once).
+    """
+    say = say or (lambda _msg: None)
+    cache = cache_root()
+    final = cache / f"{kind}-{digest}"
+    binary = final / binary_name
     if binary.is_file() and not force:
         return binary
     try:
         cache.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise DeviceError(f"cannot create the simulator cache {cache}: {exc}") from exc
-    with open(cache / f"sim-{digest}.lock", "w") as lock:
+        raise DeviceError(f"cannot create the build cache {cache}: {exc}") from exc
+    with open(cache / f"{kind}-{digest}.lock", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
         if binary.is_file() and not force:
             return binary  # another process built it meanwhile
-        say(BUILD_MESSAGE)
+        say(message)
         t0 = time.monotonic()
-        work = Path(tempfile.mkdtemp(prefix=f".sim-{digest}-", dir=cache))
+        work = Path(tempfile.mkdtemp(prefix=f".{kind}-{digest}-", dir=cache))
         try:
-            _run_build(root, profile, vroot, work)
+            build(work)
             os.chmod(work, 0o755)
             if final.exists():
                 trash = Path(tempfile.mkdtemp(prefix=f".old-{digest}-", dir=cache))
@@ -259,7 +272,7 @@ def build_simulator(profile: SimProfile | None = None, force: bool = False,
         finally:
             if work.exists():
                 shutil.rmtree(work, ignore_errors=True)
-        say(f"simulated instrument built in {time.monotonic() - t0:.0f} s: {binary}")
+        say(f"{label} built in {time.monotonic() - t0:.0f} s: {binary}")
     return binary
 
 
