@@ -7,9 +7,11 @@
 // from reg_addr, whether a write to that address is allowed.
 //
 // Holds the seek configuration, turns CTRL writes into one-clock pulses, shows the head
-// record of the record FIFO as the words REC_0 .. REC_14 (the record is packed by
-// nsfpga_top with its fields at the OFF_* positions below, index in the lowest 16 bits)
-// and pops it when REC_POP is written with that record's index. Wide values (sums, accumulators) are read as 32-bit
+// record of the record FIFO as the words REC_0 .. REC_16 (the record is packed by
+// nsfpga_top with its fields at the OFF_* positions below, index in the lowest 16 bits, the
+// residual against the BP network in the top RW bits) and pops it when REC_POP is written
+// with that record's index. Holds the BP network's configuration and turns BP_WEIGHT
+// writes into weights-RAM writes (address [31:24], value [WW-1:0]). Wide values (sums, accumulators) are read as 32-bit
 // words, least significant first, sign- or zero-extended to 96 bits.
 module nsfpga_regs #(
     parameter CLK_HZ    = 50_000_000,
@@ -30,7 +32,20 @@ module nsfpga_regs #(
     parameter U         = SW + G - 2,
     parameter ZW        = 56,
     parameter STW       = SW + PW + 2 * XW + 8 * (U + 2 + PW),
-    parameter RECW      = 32 + 2 * CW + 3 * NW + SW + QW + 2 * DW + TSW,
+    parameter BP_NMAX   = 32,
+    parameter BP_XW     = 18,
+    parameter BP_WW     = 24,
+    parameter BP_HF     = 24,
+    parameter BP_HI     = 3,
+    parameter BP_TA     = 9,
+    parameter BP_TF     = 22,
+    parameter BP_EF     = 4,
+    parameter BP_FO     = 8,
+    parameter BP_OW     = 40,
+    parameter BP_AW     = (BP_NMAX > 1 ? $clog2(BP_NMAX) : 1) + 2,
+    parameter BP_NHW    = $clog2(BP_NMAX + 1),
+    parameter RW        = ((SW + BP_FO > NW + BP_OW) ? SW + BP_FO : NW + BP_OW) + 1,
+    parameter RECW      = 32 + 2 * CW + 3 * NW + SW + QW + 2 * DW + TSW + RW,
     parameter LW        = 5
 ) (
     input  wire            clk,
@@ -84,7 +99,26 @@ module nsfpga_regs #(
     input  wire [PW:0]     acc_n,
     input  wire [31:0]     acc_heading,
     input  wire [MW-1:0]   acc_magnitude,
-    input  wire [STW-1:0]  acc_stats
+    input  wire [STW-1:0]  acc_stats,
+    // BP network
+    output reg  [BP_NHW-1:0] cfg_bp_hidden,
+    output reg  [5:0]      cfg_bp_sh1,
+    output reg  [5:0]      cfg_bp_sh2,
+    output reg  [BP_OW-1:0] cfg_bp_b2,
+    output reg  [4:0]      cfg_bp_grid,
+    output reg             bp_w_en,
+    output reg  [BP_AW-1:0] bp_w_addr,
+    output reg  [BP_WW-1:0] bp_w_data,
+    output reg             ctl_bp_sweep,
+    output reg             ctl_bp_eval,
+    output reg  [31:0]     bp_eval_angle,
+    input  wire            bp_busy,
+    input  wire            bp_done,
+    input  wire            bp_eval_valid,
+    input  wire            bp_sat,
+    input  wire [BP_OW-1:0] bp_eval_y,
+    input  wire [31:0]     bp_peak_angle,
+    input  wire [BP_OW-1:0] bp_peak_y
 );
     // The shared map defines every address and bit; not all of them are decoded here.
     /* verilator lint_off UNUSEDPARAM */
@@ -98,6 +132,9 @@ module nsfpga_regs #(
     localparam [31:0] STABLE_RESET = CLK_HZ / 1000;   // 1 ms
     localparam [31:0] CAPS = (DW << 24) | (SW << 16) | (G << 8) | ITER;
     localparam [31:0] CAPS2 = (ZW << 16) | (PW << 8) | U;
+    localparam [31:0] BP_CAPS  = (BP_OW << 24) | (BP_XW << 16) | (BP_WW << 8) | BP_NMAX;
+    localparam [31:0] BP_CAPS2 = (BP_EF << 24) | (BP_FO << 16) | (BP_TF << 8) | BP_HF;
+    localparam [31:0] BP_CAPS3 = (BP_HI << 8) | BP_TA;
 
     // record fields, from the LSB up
     localparam OFF_FLAGS  = 16;
@@ -111,6 +148,7 @@ module nsfpga_regs #(
     localparam OFF_SAT    = OFF_MAX + DW;
     localparam OFF_OOR    = OFF_SAT + NW;
     localparam OFF_TSTAMP = OFF_OOR + NW;
+    localparam OFF_RES    = OFF_TSTAMP + TSW;
 
     wire [15:0]   rec_index = rec_data[15:0];
     wire [15:0]   rec_flags = rec_data[OFF_FLAGS +: 16];
@@ -124,6 +162,10 @@ module nsfpga_regs #(
     wire [63:0]   rec_tstamp = {{(64 - TSW){1'b0}}, rec_data[OFF_TSTAMP +: TSW]};
     wire [63:0]   rec_sum   = {{(64 - SW){rec_data[OFF_SUM + SW - 1]}}, rec_data[OFF_SUM +: SW]};
     wire [95:0]   rec_sumsq = {{(96 - QW){1'b0}}, rec_data[OFF_SUMSQ +: QW]};
+    wire [63:0]   rec_res   = {{(64 - RW){rec_data[OFF_RES + RW - 1]}}, rec_data[OFF_RES +: RW]};
+    wire [63:0]   bp_out64  = {{(64 - BP_OW){bp_eval_y[BP_OW-1]}}, bp_eval_y};
+    wire [63:0]   bp_peak64 = {{(64 - BP_OW){bp_peak_y[BP_OW-1]}}, bp_peak_y};
+    wire [63:0]   bp_b2_64  = {{(64 - BP_OW){cfg_bp_b2[BP_OW-1]}}, cfg_bp_b2};
     wire [95:0]   x96       = {{(96 - XW){acc_x[XW-1]}}, acc_x};
     wire [95:0]   y96       = {{(96 - XW){acc_y[XW-1]}}, acc_y};
     wire [95:0]   m96       = {{(96 - MW){1'b0}}, acc_magnitude};
@@ -151,6 +193,13 @@ module nsfpga_regs #(
     wire             stat_unused = &{1'b0, stat_offset[7:5]};
     /* verilator lint_on UNUSEDSIGNAL */
 
+    // BP_WEIGHT carries the address in [31:24] and the value in [23:0]; BP_B2_1 the bits above 32.
+    generate
+        if (BP_WW > 24 || BP_AW > 8 || BP_OW <= 32 || BP_OW > 64 || RW > 64) begin : g_bad_bp
+            nsfpga_regs_needs_ww_le_24_aw_le_8_ow_33_to_64 u_bad ();
+        end
+    endgenerate
+
     localparam AW = $clog2(REGMAP_NREGS);
     wire addr_in_map = (reg_addr >> AW) == 8'd0;
     assign reg_writable = addr_in_map && REGMAP_WRITABLE[reg_addr[AW-1:0]];
@@ -161,6 +210,9 @@ module nsfpga_regs #(
         ctl_fifo_clear <= 1'b0;
         ctl_home       <= 1'b0;
         rec_pop        <= 1'b0;
+        ctl_bp_sweep   <= 1'b0;
+        ctl_bp_eval    <= 1'b0;
+        bp_w_en        <= 1'b0;
         if (rst) begin
             cfg_npos      <= NPOS_RESET[PW:0];
             cfg_step_int  <= STEP_INT_RESET[CW-1:0];
@@ -173,6 +225,14 @@ module nsfpga_regs #(
             cfg_enc_filter <= {FW{1'b0}};
             cfg_home_value <= {CW{1'b0}};
             cfg_adc_limit  <= {1'b0, {(DW - 1){1'b1}}};
+            cfg_bp_hidden  <= {BP_NHW{1'b0}};
+            cfg_bp_sh1     <= 6'd0;
+            cfg_bp_sh2     <= 6'd0;
+            cfg_bp_b2      <= {BP_OW{1'b0}};
+            cfg_bp_grid    <= PW[4:0];
+            bp_w_addr      <= {BP_AW{1'b0}};
+            bp_w_data      <= {BP_WW{1'b0}};
+            bp_eval_angle  <= 32'd0;
         end else if (reg_wr) begin
             case (reg_addr)
                 REG_CTRL: begin
@@ -180,6 +240,7 @@ module nsfpga_regs #(
                     ctl_abort      <= reg_wdata[BIT_CTRL_ABORT];
                     ctl_fifo_clear <= reg_wdata[BIT_CTRL_FIFO_CLEAR];
                     ctl_home       <= reg_wdata[BIT_CTRL_HOME];
+                    ctl_bp_sweep   <= reg_wdata[BIT_CTRL_BP_SWEEP];
                 end
                 REG_NPOS:          cfg_npos      <= reg_wdata[PW:0];
                 REG_STEP_INT:      cfg_step_int  <= reg_wdata[CW-1:0];
@@ -193,6 +254,25 @@ module nsfpga_regs #(
                 REG_ENC_HOME_VALUE: cfg_home_value <= reg_wdata[CW-1:0];
                 REG_ADC_LIMIT:     cfg_adc_limit <= reg_wdata[DW-1:0];
                 REG_REC_POP:       rec_pop       <= rec_valid && (reg_wdata[15:0] == rec_index);
+                REG_BP_HIDDEN:     cfg_bp_hidden <= (reg_wdata > BP_NMAX) ? BP_NMAX[BP_NHW-1:0]
+                                                                          : reg_wdata[BP_NHW-1:0];
+                REG_BP_SHIFT: begin
+                    cfg_bp_sh1 <= reg_wdata[5:0];
+                    cfg_bp_sh2 <= reg_wdata[13:8];
+                end
+                REG_BP_B2_0:       cfg_bp_b2[31:0] <= reg_wdata;
+                REG_BP_B2_1:       cfg_bp_b2[BP_OW-1:32] <= reg_wdata[BP_OW-33:0];
+                REG_BP_GRID:       cfg_bp_grid   <= (reg_wdata > PW) ? PW[4:0] :
+                                                    (reg_wdata == 32'd0) ? 5'd1 : reg_wdata[4:0];
+                REG_BP_WEIGHT: begin
+                    bp_w_en   <= 1'b1;
+                    bp_w_addr <= reg_wdata[24 +: BP_AW];
+                    bp_w_data <= reg_wdata[BP_WW-1:0];
+                end
+                REG_BP_EVAL: begin
+                    ctl_bp_eval   <= 1'b1;
+                    bp_eval_angle <= reg_wdata;
+                end
                 default: ;
             endcase
         end
@@ -215,6 +295,10 @@ module nsfpga_regs #(
         status[BIT_STATUS_ACC_BUSY]      = acc_busy;
         status[BIT_STATUS_ACC_OVERFLOW]  = acc_overflow;
         status[BIT_STATUS_HOMED]         = enc_homed;
+        status[BIT_STATUS_BP_BUSY]       = bp_busy;
+        status[BIT_STATUS_BP_DONE]       = bp_done;
+        status[BIT_STATUS_BP_EVAL_VALID] = bp_eval_valid;
+        status[BIT_STATUS_BP_SAT]        = bp_sat;
     end
 
     always @(posedge clk) begin
@@ -264,6 +348,21 @@ module nsfpga_regs #(
                 REG_REC_12:        reg_rdata <= {{(32 - NW){1'b0}}, rec_oor};
                 REG_REC_13:        reg_rdata <= rec_tstamp[31:0];
                 REG_REC_14:        reg_rdata <= rec_tstamp[63:32];
+                REG_REC_15:        reg_rdata <= rec_res[31:0];
+                REG_REC_16:        reg_rdata <= rec_res[63:32];
+                REG_BP_CAPS:       reg_rdata <= BP_CAPS;
+                REG_BP_CAPS2:      reg_rdata <= BP_CAPS2;
+                REG_BP_CAPS3:      reg_rdata <= BP_CAPS3;
+                REG_BP_HIDDEN:     reg_rdata <= {{(32 - BP_NHW){1'b0}}, cfg_bp_hidden};
+                REG_BP_SHIFT:      reg_rdata <= {18'd0, cfg_bp_sh2, 2'd0, cfg_bp_sh1};
+                REG_BP_B2_0:       reg_rdata <= bp_b2_64[31:0];
+                REG_BP_B2_1:       reg_rdata <= bp_b2_64[63:32];
+                REG_BP_GRID:       reg_rdata <= {27'd0, cfg_bp_grid};
+                REG_BP_OUT_0:      reg_rdata <= bp_out64[31:0];
+                REG_BP_OUT_1:      reg_rdata <= bp_out64[63:32];
+                REG_BP_PEAK_ANGLE: reg_rdata <= bp_peak_angle;
+                REG_BP_PEAK_0:     reg_rdata <= bp_peak64[31:0];
+                REG_BP_PEAK_1:     reg_rdata <= bp_peak64[63:32];
                 REG_ACC_X0:        reg_rdata <= x96[31:0];
                 REG_ACC_X1:        reg_rdata <= x96[63:32];
                 REG_ACC_X2:        reg_rdata <= x96[95:64];

@@ -6,10 +6,13 @@
 // data-ready; 1: sd_adc_rx + cic_decimator, a 1-bit sigma-delta modulator clocked by the
 // FPGA) -> window_integrator, which the sequencer starts once per position after indexing
 // the turntable (step/dir) and settling. Each window's record (fields in nsfpga_regs) goes
-// both to the record FIFO (read by the host) and, through count_to_angle, to the seek accumulator
-// (CORDIC rotation of the window sum by the encoder angle, then the vectoring that gives
-// the on-chip heading). The host reaches the register file through uart_rx -> frame_rx ->
-// reg_bridge -> uart_tx. One clock domain; every pin input is synchronised in its block.
+// through count_to_angle (encoder count to angle) to bp_engine, which adds its residual
+// against the loaded BP network (bp_infer) and sends it both to the record FIFO (read by the
+// host) and to the seek accumulator (CORDIC rotation of the window sum by the encoder angle,
+// then the vectoring that gives the on-chip heading). On CTRL.BP_SWEEP the engine feeds the
+// accumulator the network's outputs over an angle grid instead (the BP heading). The host
+// reaches the register file through uart_rx -> frame_rx -> reg_bridge -> uart_tx. One clock
+// domain; every pin input is synchronised in its block.
 // Formats: docs/fixed-point.md. Registers: docs/register-map.md.
 module nsfpga_top #(
     parameter CLK_HZ       = 50_000_000,
@@ -30,7 +33,13 @@ module nsfpga_top #(
     parameter SPI_SCLK_DIV = 4,
     parameter SD_MCLK_DIV  = 16,
     parameter CIC_K        = 3,
-    parameter CIC_R        = 1024
+    parameter CIC_R        = 1024,
+    parameter BP_NMAX      = 32,
+    parameter BP_XW        = 18,
+    parameter BP_WW        = 24,
+    parameter BP_HF        = 24,
+    parameter BP_FO        = 8,
+    parameter BP_OW        = 40
 ) (
     input  wire          clk,
     input  wire          rst,
@@ -61,7 +70,20 @@ module nsfpga_top #(
     localparam TW   = 32;           // tag: {flags, index}
     localparam TSW  = 48;
     localparam FW   = 8;
-    localparam RECW = 32 + 2 * CW + 3 * NW + SW + QW + 2 * DW + TSW;
+    localparam PLW  = 32 + 2 * CW + 3 * NW + SW + QW + 2 * DW + TSW;  // record without residual
+    localparam OFF_N   = 32 + 2 * CW;
+    localparam OFF_SUM = OFF_N + NW;
+    // The tanh table (bp_tanh_rom.v, generated) fixes these formats of the network.
+    localparam BP_HI  = 3;
+    localparam BP_TA  = 9;
+    localparam BP_TF  = 22;
+    localparam BP_EF  = 4;
+    localparam BP_C1W = 21;
+    localparam BP_C2W = 14;
+    localparam BP_AW  = (BP_NMAX > 1 ? $clog2(BP_NMAX) : 1) + 2;
+    localparam BP_NHW = $clog2(BP_NMAX + 1);
+    localparam RW   = ((SW + BP_FO > NW + BP_OW) ? SW + BP_FO : NW + BP_OW) + 1;
+    localparam RECW = PLW + RW;
     localparam LW   = $clog2(FIFO_DEPTH) + 1;
     /* verilator lint_off UNUSEDPARAM */
 `include "nsfpga_regmap.vh"
@@ -212,13 +234,76 @@ module nsfpga_top #(
         rec_flags[BIT_REC_0_FLAG_SATURATED]    = win_sat != {NW{1'b0}};
         rec_flags[BIT_REC_0_FLAG_OUT_OF_RANGE] = win_oor != {NW{1'b0}};
     end
-    wire [RECW-1:0] rec_in = {win_tstamp, win_oor, win_sat, win_max, win_min, win_sumsq,
-                              win_sum, win_n, win_spread, win_count, rec_flags,
-                              win_tag[15:0]};
+    wire [PLW-1:0] rec_in = {win_tstamp, win_oor, win_sat, win_max, win_min, win_sumsq,
+                             win_sum, win_n, win_spread, win_count, rec_flags,
+                             win_tag[15:0]};
 
-    // The record goes to the FIFO and to the accumulator in the same beat.
-    wire fifo_in_ready, c2a_in_ready;
-    assign win_ready = fifo_in_ready && c2a_in_ready;
+    // ---------------------------------------------------------------- encoder angle
+    wire           c2a_in_ready;
+    wire           ang_valid, ang_ready;
+    wire [31:0]    ang_theta;
+    wire [PLW-1:0] ang_rec;
+    assign win_ready = c2a_in_ready;
+
+    count_to_angle #(.CPR(CPR), .CW(CW), .TW(PLW)) u_angle (
+        .clk(clk), .rst(rst),
+        .s_axis_tvalid(win_valid), .s_axis_tready(c2a_in_ready),
+        .s_axis_count(win_count), .s_axis_tuser(rec_in),
+        .m_axis_tvalid(ang_valid), .m_axis_tready(ang_ready),
+        .m_axis_angle(ang_theta), .m_axis_tuser(ang_rec)
+    );
+
+    // ---------------------------------------------------------------- BP network
+    wire [BP_NHW-1:0] cfg_bp_hidden;
+    wire [5:0]        cfg_bp_sh1, cfg_bp_sh2;
+    wire [BP_OW-1:0]  cfg_bp_b2;
+    wire [4:0]        cfg_bp_grid;
+    wire              bp_w_en;
+    wire [BP_AW-1:0]  bp_w_addr;
+    wire [BP_WW-1:0]  bp_w_data;
+    wire              ctl_bp_sweep, ctl_bp_eval;
+    wire [31:0]       bp_eval_angle;
+    wire              bpr_valid, bpr_ready, bpr_res_valid, bpr_sat;
+    wire [PLW-1:0]    bpr_rec;
+    wire [RW-1:0]     bpr_residual;
+    wire              bpa_valid, bpa_ready;
+    wire [31:0]       bpa_theta;
+    wire [SW-1:0]     bpa_sum;
+    wire              bp_acc_clear, bp_acc_finish, bp_sweep_busy, bp_sweep_done, bp_sweep_sat;
+    wire [31:0]       bp_peak_angle;
+    wire [BP_OW-1:0]  bp_peak_y, bp_eval_y;
+    wire              bp_eval_valid, bp_eval_sat, bp_busy;
+
+    bp_engine #(
+        .SW(SW), .NW(NW), .PW(PW), .PLW(PLW), .NMAX(BP_NMAX), .XW(BP_XW), .WW(BP_WW),
+        .HF(BP_HF), .HI(BP_HI), .TA(BP_TA), .TF(BP_TF), .EF(BP_EF), .FO(BP_FO), .OW(BP_OW),
+        .C1W(BP_C1W), .C2W(BP_C2W), .RW(RW)
+    ) u_bp (
+        .clk(clk), .rst(rst), .cancel(ctl_start || ctl_abort),
+        .cfg_hidden(cfg_bp_hidden), .cfg_sh1(cfg_bp_sh1), .cfg_sh2(cfg_bp_sh2),
+        .cfg_b2(cfg_bp_b2), .w_en(bp_w_en), .w_addr(bp_w_addr), .w_data(bp_w_data),
+        .cfg_grid(cfg_bp_grid),
+        .s_rec_tvalid(ang_valid), .s_rec_tready(ang_ready), .s_rec_angle(ang_theta),
+        .s_rec_sum(ang_rec[OFF_SUM +: SW]), .s_rec_n(ang_rec[OFF_N +: NW]),
+        .s_rec_payload(ang_rec),
+        .m_rec_tvalid(bpr_valid), .m_rec_tready(bpr_ready), .m_rec_payload(bpr_rec),
+        .m_rec_residual(bpr_residual), .m_rec_res_valid(bpr_res_valid), .m_rec_sat(bpr_sat),
+        .m_acc_tvalid(bpa_valid), .m_acc_tready(bpa_ready), .m_acc_angle(bpa_theta),
+        .m_acc_sum(bpa_sum),
+        .sweep_start(ctl_bp_sweep && !seq_busy), .acc_clear(bp_acc_clear),
+        .acc_finish(bp_acc_finish), .sweep_busy(bp_sweep_busy), .sweep_done(bp_sweep_done),
+        .sweep_sat(bp_sweep_sat), .peak_angle(bp_peak_angle), .peak_y(bp_peak_y),
+        .eval_start(ctl_bp_eval), .eval_angle(bp_eval_angle), .eval_y(bp_eval_y),
+        .eval_valid(bp_eval_valid), .eval_sat(bp_eval_sat), .busy(bp_busy)
+    );
+
+    // The record with the engine's flags and residual.
+    reg [PLW-1:0] rec_out;
+    always @* begin
+        rec_out = bpr_rec;
+        rec_out[16 + BIT_REC_0_FLAG_RESIDUAL] = bpr_res_valid;
+        rec_out[16 + BIT_REC_0_FLAG_BP_SAT]   = bpr_sat;
+    end
 
     // ---------------------------------------------------------------- record FIFO
     wire            rec_valid, rec_pop;
@@ -227,16 +312,13 @@ module nsfpga_top #(
 
     fifo_sync #(.W(RECW), .DEPTH(FIFO_DEPTH)) u_fifo (
         .clk(clk), .rst(rst), .clear(ctl_fifo_clear),
-        .s_axis_tvalid(win_valid && c2a_in_ready), .s_axis_tready(fifo_in_ready),
-        .s_axis_tdata(rec_in),
+        .s_axis_tvalid(bpr_valid), .s_axis_tready(bpr_ready),
+        .s_axis_tdata({bpr_residual, rec_out}),
         .m_axis_tvalid(rec_valid), .m_axis_tready(rec_pop), .m_axis_tdata(rec_data),
         .level(rec_level)
     );
 
     // ---------------------------------------------------------------- CORDIC accumulation
-    wire          ang_valid, ang_ready;
-    wire [31:0]   ang_theta;
-    wire [SW-1:0] ang_sum;
     wire          acc_busy, acc_heading_valid, acc_overflow;
     wire [XW-1:0] acc_x, acc_y;
     wire [PW:0]   acc_n;
@@ -244,17 +326,9 @@ module nsfpga_top #(
     wire [MW-1:0] acc_magnitude;
     wire [STW-1:0] acc_stats;
 
-    count_to_angle #(.CPR(CPR), .CW(CW), .TW(SW)) u_angle (
-        .clk(clk), .rst(rst),
-        .s_axis_tvalid(win_valid && fifo_in_ready), .s_axis_tready(c2a_in_ready),
-        .s_axis_count(win_count), .s_axis_tuser(win_sum),
-        .m_axis_tvalid(ang_valid), .m_axis_tready(ang_ready),
-        .m_axis_angle(ang_theta), .m_axis_tuser(ang_sum)
-    );
-
     // The sequencer's finish comes once the last record left the integrator; it reaches the
     // accumulator only when every record sent has been accumulated, so none is still on its
-    // way through count_to_angle.
+    // way through count_to_angle and bp_engine.
     reg [PW:0] rec_sent;
     reg        finish_pending;
     wire       acc_finish_go = finish_pending && !acc_busy &&
@@ -273,9 +347,9 @@ module nsfpga_top #(
 
     seek_accumulator #(.SW(SW), .G(G), .PW(PW), .ITER(ITER), .ZW(ZW), .U(U)) u_acc (
         .clk(clk), .rst(rst),
-        .clear(acc_clear), .finish(acc_finish_go),
-        .s_axis_tvalid(ang_valid), .s_axis_tready(ang_ready),
-        .s_axis_angle(ang_theta), .s_axis_sum(ang_sum),
+        .clear(acc_clear || bp_acc_clear), .finish(acc_finish_go || bp_acc_finish),
+        .s_axis_tvalid(bpa_valid), .s_axis_tready(bpa_ready),
+        .s_axis_angle(bpa_theta), .s_axis_sum(bpa_sum),
         .acc_x(acc_x), .acc_y(acc_y), .acc_n(acc_n),
         .heading(acc_heading), .magnitude(acc_magnitude),
         .heading_valid(acc_heading_valid), .busy(acc_busy), .overflow(acc_overflow),
@@ -324,6 +398,8 @@ module nsfpga_top #(
         .CLK_HZ(CLK_HZ), .CPR(CPR), .CW(CW), .DW(DW), .NW(NW), .SW(SW), .QW(QW), .G(G),
         .ITER(ITER), .PW(PW), .XW(XW), .MW(MW), .ADC_FS_UV(ADC_FS_UV), .FW(FW), .TSW(TSW),
         .U(U), .ZW(ZW), .STW(STW),
+        .BP_NMAX(BP_NMAX), .BP_XW(BP_XW), .BP_WW(BP_WW), .BP_HF(BP_HF), .BP_HI(BP_HI),
+        .BP_TA(BP_TA), .BP_TF(BP_TF), .BP_EF(BP_EF), .BP_FO(BP_FO), .BP_OW(BP_OW), .RW(RW),
         .RECW(RECW), .LW(LW)
     ) u_regs (
         .clk(clk), .rst(rst),
@@ -343,16 +419,23 @@ module nsfpga_top #(
         .rec_valid(rec_valid), .rec_data(rec_data), .rec_level(rec_level), .rec_pop(rec_pop),
         .acc_busy(acc_busy), .acc_heading_valid(acc_heading_valid), .acc_overflow(acc_overflow),
         .acc_x(acc_x), .acc_y(acc_y), .acc_n(acc_n),
-        .acc_heading(acc_heading), .acc_magnitude(acc_magnitude), .acc_stats(acc_stats)
+        .acc_heading(acc_heading), .acc_magnitude(acc_magnitude), .acc_stats(acc_stats),
+        .cfg_bp_hidden(cfg_bp_hidden), .cfg_bp_sh1(cfg_bp_sh1), .cfg_bp_sh2(cfg_bp_sh2),
+        .cfg_bp_b2(cfg_bp_b2), .cfg_bp_grid(cfg_bp_grid),
+        .bp_w_en(bp_w_en), .bp_w_addr(bp_w_addr), .bp_w_data(bp_w_data),
+        .ctl_bp_sweep(ctl_bp_sweep), .ctl_bp_eval(ctl_bp_eval), .bp_eval_angle(bp_eval_angle),
+        .bp_busy(bp_busy), .bp_done(bp_sweep_done), .bp_eval_valid(bp_eval_valid),
+        .bp_sat(bp_sweep_sat || bp_eval_sat), .bp_eval_y(bp_eval_y),
+        .bp_peak_angle(bp_peak_angle), .bp_peak_y(bp_peak_y)
     );
 
     // Outputs of the blocks that this version of the core does not use yet.
     /* verilator lint_off UNUSEDSIGNAL */
     wire unused = &{1'b0, enc_fwd, enc_bwd, enc_index, seq_target, seq_in_position,
-                    rx_frame_err, pos_count};
+                    rx_frame_err, pos_count, bp_sweep_busy};
     /* verilator lint_on UNUSEDSIGNAL */
 
-    assign led_busy  = seq_busy || acc_busy;
+    assign led_busy  = seq_busy || acc_busy || bp_busy;
     assign led_done  = seq_done;
     assign led_error = seq_timeout || seq_aborted;
 

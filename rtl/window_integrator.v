@@ -11,9 +11,13 @@
 // acquiring or holding a record; it is high combinationally with the start pulse, and
 // falls in the clock after the record beat is accepted. Samples arriving while not
 // acquiring are ignored (a sample stream cannot stall).
-// Timing: m_axis_tvalid rises 1 clock after the N-th sample's clock (1 clock after the
-// start for N = 0); one sample per clock, back to back; the next start is taken from the
-// clock after the accept on. All record logic is one register stage (no pipeline).
+// Timing: m_axis_tvalid rises SQ_LAT + 1 = 3 clocks after the N-th sample's clock (1 clock
+// after the start for N = 0); one sample per clock, back to back; the next start is taken
+// from the clock after the accept on. All record logic is one register stage except y^2,
+// which has a SQ_LAT = 2 stage pipeline (half-word partial products, then their sum) before
+// its accumulator, for timing (the whole square and its 67-bit accumulation in one clock
+// made 55 MHz on ECP5): after the last sample the block waits SQ_LAT clocks (busy, no
+// record yet) for the last square to reach m_axis_sumsq.
 //
 // Record fields (formats in docs/fixed-point.md):
 //   m_axis_n      u(NW)   N.
@@ -83,7 +87,7 @@ module window_integrator #(
     output wire [CW-1:0]        m_axis_spread
 );
 
-    localparam [1:0] S_IDLE = 2'd0, S_ACQ = 2'd1, S_OUT = 2'd2;
+    localparam [1:0] S_IDLE = 2'd0, S_ACQ = 2'd1, S_OUT = 2'd2, S_FIN = 2'd3;
 
     localparam signed [DW-1:0] YMIN = {1'b1, {(DW-1){1'b0}}};
     localparam signed [DW-1:0] YMAX = {1'b0, {(DW-1){1'b1}}};
@@ -107,14 +111,39 @@ module window_integrator #(
     reg [CW-1:0]  c_first;
     reg signed [EW-1:0] dmin, dmax;  // extremes of d; both 0 from sample 0 on
 
-    // y^2: the 2 DW-bit signed product is non-negative and <= 2^(2 DW - 2), so its low
-    // 2 DW - 1 bits hold it exactly as an unsigned number.
+    // y^2 in two pipeline stages. y = yh 2^LO + yl, yh = y[DW-1:LO] signed, yl = y[LO-1:0]
+    // unsigned: y^2 = yh^2 2^(2 LO) + yh yl 2^(LO+1) + yl^2 (each product fits one 18x18
+    // multiplier for DW <= 34). Stage 1 registers the three products, stage 2 their sum.
+    // y^2 is non-negative and <= 2^(2 DW - 2), so the low 2 DW - 1 bits hold it exactly.
+    localparam integer LO = DW / 2;
+    localparam integer HI = DW - LO;
+    wire signed [HI-1:0] yh   = s_axis_tdata[DW-1:LO];
+    wire        [LO-1:0] yl   = s_axis_tdata[LO-1:0];
+    wire signed [LO:0]   yl_s = {1'b0, yl};
+
+    reg signed [2*HI-1:0] p_hh;
+    reg signed [DW:0]     p_hl;
+    reg        [2*LO-1:0] p_ll;
+    reg                   take1, take2;
+    reg        [2*DW-2:0] sq;
+
+    wire signed [2*DW:0] hh_x = {{(2*DW+1-2*HI){p_hh[2*HI-1]}}, p_hh};
+    wire signed [2*DW:0] hl_x = {{(DW){p_hl[DW]}}, p_hl};
+    wire signed [2*DW:0] ll_x = {{(2*DW+1-2*LO){1'b0}}, p_ll};
+    // The bits above 2 DW - 2 are 0 (the sum is y^2); only the low ones are kept.
     /* verilator lint_off UNUSEDSIGNAL */
-    wire signed [2*DW-1:0] sq_full = s_axis_tdata * s_axis_tdata;
+    wire signed [2*DW:0] sq_sum = (hh_x <<< (2 * LO)) + (hl_x <<< (LO + 1)) + ll_x;
     /* verilator lint_on UNUSEDSIGNAL */
-    wire [2*DW-2:0]        sq      = sq_full[2*DW-2:0];
+
+    always @(posedge clk) begin
+        p_hh <= yh * yh;
+        p_hl <= yh * yl_s;
+        p_ll <= yl * yl;
+        sq   <= sq_sum[2*DW-2:0];
+    end
+
     wire signed [SW-1:0]   y_ext   = {{NW{s_axis_tdata[DW-1]}}, s_axis_tdata};
-    wire [QW-1:0]          sq_ext  = {{NW{1'b0}}, sq};
+    wire [QW-1:0]          sq_ext  = {{NW{1'b0}}, sq};          // y^2 of take2's sample
 
     // |y| as DW-bit unsigned (|-2^(DW-1)| = 2^(DW-1) fits).
     wire [DW-1:0] y_u = s_axis_tdata;
@@ -139,6 +168,17 @@ module window_integrator #(
             tsc <= {TSW{1'b0}};
         else if (s_axis_tvalid)
             tsc <= tsc + 1'b1;
+    end
+
+    // take1: sq's stage-1 products are of a taken sample; take2: sq is.
+    always @(posedge clk) begin
+        if (rst) begin
+            take1 <= 1'b0;
+            take2 <= 1'b0;
+        end else begin
+            take1 <= take;
+            take2 <= take1;
+        end
     end
 
     always @(posedge clk) begin
@@ -186,32 +226,43 @@ module window_integrator #(
                         state      <= S_ACQ;
                     end
                 end
-                S_ACQ: if (take) begin
-                    m_axis_sum   <= m_axis_sum + y_ext;
-                    m_axis_sumsq <= m_axis_sumsq + sq_ext;
-                    if (s_axis_tdata < m_axis_min)
-                        m_axis_min <= s_axis_tdata;
-                    if (s_axis_tdata > m_axis_max)
-                        m_axis_max <= s_axis_tdata;
-                    m_axis_sat   <= m_axis_sat + {{(NW-1){1'b0}}, s_axis_tuser};
-                    m_axis_oor   <= m_axis_oor + {{(NW-1){1'b0}}, oor};
-                    first        <= 1'b0;
-                    if (first) begin
-                        m_axis_tstamp <= tsc;
-                        c_first       <= enc_count;
-                    end else begin
-                        if (d < dmin)
-                            dmin <= d;
-                        if (d > dmax)
-                            dmax <= d;
+                S_ACQ: begin
+                    if (take2)
+                        m_axis_sumsq <= m_axis_sumsq + sq_ext;
+                    if (take) begin
+                        m_axis_sum   <= m_axis_sum + y_ext;
+                        if (s_axis_tdata < m_axis_min)
+                            m_axis_min <= s_axis_tdata;
+                        if (s_axis_tdata > m_axis_max)
+                            m_axis_max <= s_axis_tdata;
+                        m_axis_sat   <= m_axis_sat + {{(NW-1){1'b0}}, s_axis_tuser};
+                        m_axis_oor   <= m_axis_oor + {{(NW-1){1'b0}}, oor};
+                        first        <= 1'b0;
+                        if (first) begin
+                            m_axis_tstamp <= tsc;
+                            c_first       <= enc_count;
+                        end else begin
+                            if (d < dmin)
+                                dmin <= d;
+                            if (d > dmax)
+                                dmax <= d;
+                        end
+                        if (remaining == centre_rem)
+                            m_axis_count <= enc_count;
+                        remaining    <= remaining - 1'b1;
+                        if (remaining == {{(NW-1){1'b0}}, 1'b1}) begin
+                            m_axis_tag <= tag_in;
+                            state      <= S_FIN;
+                        end
                     end
-                    if (remaining == centre_rem)
-                        m_axis_count <= enc_count;
-                    remaining    <= remaining - 1'b1;
-                    if (remaining == {{(NW-1){1'b0}}, 1'b1}) begin
-                        m_axis_tag <= tag_in;
-                        state      <= S_OUT;
-                    end
+                end
+                // The last squares drain: take1 is the last sample's in the first S_FIN
+                // clock; the clock with take2 only adds the last square and ends S_FIN.
+                S_FIN: begin
+                    if (take2)
+                        m_axis_sumsq <= m_axis_sumsq + sq_ext;
+                    if (!take1)
+                        state <= S_OUT;
                 end
                 S_OUT: if (m_axis_tready)
                     state <= S_IDLE;

@@ -1,4 +1,5 @@
-"""The ``nsfpga`` command line: ``nsfpga fit`` (fit a records CSV) and ``nsfpga seek``.
+"""The ``nsfpga`` command line: ``nsfpga fit`` (fit a records CSV), ``nsfpga seek`` and
+``nsfpga load-weights``.
 
 Every nsfpga error is printed as one line ``nsfpga: error: <message>`` on stderr with its
 exit code (2 bad input, 1 device); usage errors exit 2, Ctrl-C exits 130.
@@ -7,10 +8,11 @@ exit code (2 bad input, 1 device); usage errors exit 2, Ctrl-C exits 130.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
 import os
 import sys
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from typing import Any
 
 from nsfpga import __version__
@@ -40,6 +42,9 @@ commands:
          encoder [counts] and gyro_v [volts])
   seek   run a seek on the instrument over a serial port, or on the simulated instrument,
          save its records and report the heading
+  load-weights
+         validate a BP weights file (nsfpga fit/seek --weights-out) and load it into the
+         instrument's network block (or the simulated instrument's)
 
 Exit status: 0 success, 1 instrument/device error, 2 bad input or usage, 130 interrupted.
 Run 'nsfpga COMMAND --help' for the options of a command.
@@ -73,6 +78,18 @@ Positions: {MIN_POSITIONS}..{MAX_POSITIONS}.
 """
 
 
+_LOAD_DESCRIPTION = """\
+Validate a BP weights file and load it into the network block of the instrument.
+
+The whole file is checked first (format and version, the fixed-point formats it was
+quantised for, the number of neurons, every value an integer in its range); then the
+core's formats are read from the device and compared; only then are the weights written
+(Device.load_weights). A refused file writes nothing. Without --port the weights are
+loaded into the simulated instrument, as a check.
+Exit status: 0 loaded, 2 bad file, 1 device failure.
+"""
+
+
 class _Formatter(argparse.RawDescriptionHelpFormatter):
     """Keeps the descriptions' line breaks."""
 
@@ -85,6 +102,51 @@ def _finite_float(text: str) -> float:
     if not math.isfinite(value):
         raise argparse.ArgumentTypeError(f"{text!r} is not a finite number")
     return value
+
+
+_BP_EPILOG = """\
+BP network (--method bp|all): a 1:N:1 network (tanh hidden layer, linear output) is trained
+on x = theta/pi - 1 against the normalised gyro output; its heading is the phase of the
+fitted curve's fundamental (same convention as LS: the angle where the curve peaks).
+Trainers: 'lm' Levenberg-Marquardt (default; stops at --epochs or on convergence) and
+'delta' the paper's online delta rule (learning rate --lr, stops when the epoch's summed
+squared error falls below --goal or at --epochs). The network is quantised for the FPGA's
+bp_infer block; the report gives its float64 heading and the on-chip computation run on
+the bit-exact model. 'heading_deg' stays the LS heading for every method.
+"""
+
+
+def _add_bp_options(p: argparse.ArgumentParser) -> None:
+    from nsfpga import training
+
+    g = p.add_argument_group("heading methods and the BP network")
+    g.add_argument("--method", choices=("ls", "bp", "all"), default="ls",
+                   help="ls: least-squares sinusoid only (default, the report as before); bp or "
+                   "all: also train the BP network and report its heading beside the LS one "
+                   "(bp puts the BP heading first in the text report)")
+    g.add_argument("--hidden", type=int, default=training.DEFAULT_HIDDEN, metavar="N",
+                   help=f"hidden neurons of the 1:N:1 network, 1..{training.MAX_HIDDEN} (the "
+                   "core holds up to its BP_NMAX; default: %(default)s)")
+    g.add_argument("--epochs", type=int, default=training.DEFAULT_EPOCHS, metavar="E",
+                   help="training epochs, >= 1 (default: %(default)s, the paper's)")
+    g.add_argument("--trainer", choices=training.TRAINERS, default="lm",
+                   help="lm: Levenberg-Marquardt; delta: the paper's delta rule "
+                   "(default: %(default)s)")
+    g.add_argument("--lr", type=_finite_float, default=training.DEFAULT_LR, metavar="ALPHA",
+                   help="delta rule learning rate, > 0 (default: %(default)s; the paper's value "
+                   "is not in our source)")
+    g.add_argument("--goal", type=_finite_float, default=training.DEFAULT_GOAL, metavar="D",
+                   help="stop when the epoch's sum of squared normalised errors is below D, "
+                   ">= 0 (default: %(default)s = run to --epochs or convergence)")
+    g.add_argument("--seed", type=int, default=0, metavar="S",
+                   help="seed of the initial weights, >= 0 (training is deterministic for a "
+                   "seed; default: %(default)s)")
+    g.add_argument("--plot", default=None, metavar="FILE.png",
+                   help="draw the data, the fitted curve(s) and the residual series (the "
+                   "paper's figures 5-7) to this image file")
+    g.add_argument("--weights-out", default=None, metavar="FILE.json",
+                   help="write the quantised BP network as a weights file for "
+                   "'nsfpga load-weights' (needs --method bp or all)")
 
 
 def _records_dir_text() -> str:
@@ -132,7 +194,8 @@ def build_parser() -> argparse.ArgumentParser:
         "bit-exact model of the FPGA datapath, or the Verilated RTL (default: %(default)s; "
         "see 'engines' below)",
     )
-    fit.epilog = ENGINE_HELP
+    _add_bp_options(fit)
+    fit.epilog = ENGINE_HELP + "\n" + _BP_EPILOG
     fit.set_defaults(func=_cmd_fit)
 
     seek = sub.add_parser(
@@ -253,7 +316,25 @@ def build_parser() -> argparse.ArgumentParser:
         help="instrument timing: time allowed to reach each position, seconds "
         "(default: %(default)s)",
     )
+    _add_bp_options(seek)
+    seek.epilog = _BP_EPILOG
     seek.set_defaults(func=_cmd_seek)
+
+    lw = sub.add_parser(
+        "load-weights",
+        help="validate a BP weights file and load it into the instrument",
+        description=_LOAD_DESCRIPTION,
+        formatter_class=_Formatter,
+    )
+    lw.add_argument("file", metavar="FILE.json", help="weights file written by --weights-out")
+    lw.add_argument("--port", default=None,
+                    help="serial port of the instrument (as for 'seek'); without it the "
+                    "weights go into the simulated instrument")
+    lw.add_argument("--baud", type=int, default=DEFAULT_BAUD, metavar="B",
+                    help="serial line rate, bit/s, 8N1 (default: %(default)s)")
+    lw.add_argument("--json", action="store_true",
+                    help="print the result as one JSON object instead of text")
+    lw.set_defaults(func=_cmd_load_weights)
     return parser
 
 
@@ -291,6 +372,15 @@ def _cmd_fit(args: argparse.Namespace) -> int:
         status=records.status,
         **engine,
     )
+    from nsfpga.bp_fit import add_to_report, check_options
+
+    check_options(args)
+    adc = (_meta_float(records.meta, "adc_fs_v") or 10.0,
+           int(_meta_float(records.meta, "adc_bits") or 24))
+    try:
+        add_to_report(result, records.theta_rad, records.gyro_v, fit, args, adc)
+    except InputError as exc:
+        raise InputError(f"{args.file}: {exc}") from None
     out = json_report(result) + "\n" if args.json else text_report(result) + engine_text(result)
     sys.stdout.write(out)
     sys.stdout.flush()
@@ -317,6 +407,9 @@ def validate_seek_args(args: argparse.Namespace) -> None:
         raise InputError("--settle-s must be >= 0, --index-timeout-s and --step-half-us > 0")
     if not 1 <= args.window_samples < 2**20:
         raise InputError(f"--window-samples must be 1..{2**20 - 1}, got {args.window_samples}")
+    from nsfpga.bp_fit import check_options
+
+    check_options(args)
 
 
 def _cmd_seek(args: argparse.Namespace) -> int:
@@ -328,6 +421,65 @@ def _cmd_seek(args: argparse.Namespace) -> int:
             raise NsfpgaError("the seek command is not available (no nsfpga.seek)") from None
         raise
     return int(run_seek_command(args))
+
+
+@contextlib.contextmanager
+def open_device(port: str | None, baud: int) -> Iterator[Any]:
+    """A Device on the serial port, or on a started simulated instrument without a port."""
+    from nsfpga.device import Device
+    from nsfpga.transport import open_port
+
+    if baud <= 0:
+        raise InputError(f"--baud must be a positive bit rate, got {baud}")
+    sim = None
+    try:
+        if port:
+            link = open_port(port, baud)
+        else:
+            from nsfpga.simulator import SimulatedInstrument
+
+            sim = SimulatedInstrument(
+                progress=lambda msg: print(f"{PROG}: {msg}", file=sys.stderr, flush=True))
+            sim.start()
+            link = open_port(sim.port, baud)
+        with link:
+            yield Device(link)
+    finally:
+        if sim is not None:
+            sim.close()
+
+
+def _cmd_load_weights(args: argparse.Namespace) -> int:
+    import json
+
+    from nsfpga.weights import format_differences, load_weights
+
+    w = load_weights(args.file)
+    with open_device(args.port, args.baud) as dev:
+        if not (hasattr(dev, "bp_format") and hasattr(dev, "load_weights")):
+            raise NsfpgaError("this nsfpga's device layer cannot load BP weights "
+                              "(no Device.bp_format / Device.load_weights)")
+        fmt = dev.bp_format()
+        diff = format_differences(w.qnet.fmt, fmt)
+        if diff:
+            raise InputError(f"{args.file}: the file's bp_format differs from the core's "
+                             f"({diff}): the RTL was not built for these weights")
+        if w.qnet.hidden > fmt.nmax:
+            raise InputError(f"{args.file}: {w.qnet.hidden} neurons; the core holds {fmt.nmax}")
+        dev.load_weights(w.qnet)
+    q = w.qnet
+    out = {"weights_file": str(args.file), "target": "serial" if args.port else "sim",
+           "port": args.port, "hidden": q.hidden, "sh1": q.sh1, "sh2": q.sh2, "b2": q.b2,
+           "ram_words": len(q.ram_words()), "loaded": True,
+           "trained_heading_deg": w.doc.get("training", {}).get("heading_deg")}
+    if args.json:
+        print(json.dumps(out, indent=2))
+    else:
+        where = args.port or "the simulated instrument"
+        print(f"loaded {args.file} into {where}: 1:{q.hidden}:1 network, "
+              f"{out['ram_words']} RAM words, sh1 {q.sh1}, sh2 {q.sh2}, b2 {q.b2}; "
+              "formats match the core")
+    return 0
 
 
 def _one_line(exc: BaseException) -> str:

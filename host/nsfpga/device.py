@@ -13,7 +13,8 @@ from dataclasses import dataclass
 import serial
 
 from nsfpga import protocol, regmap
-from nsfpga.errors import DeviceError, ProtocolError
+from nsfpga.errors import DeviceError, InputError, ProtocolError
+from nsfpga.model import bp
 from nsfpga.transport import read_some, write_all
 
 A = regmap.ADDR
@@ -55,6 +56,7 @@ class Record:
     saturated: int
     out_of_range: int
     tstamp: int  # sample counter at the window's first sample
+    residual: int = 0  # S 2^FO - N y(theta) against the loaded network (FLAG_RESIDUAL set)
 
 
 @dataclass(frozen=True)
@@ -166,9 +168,12 @@ class Device:
     def pop_record(self) -> Record | None:
         """The oldest record, removed from the FIFO; None when the FIFO is empty."""
         last = A[f"REC_{regmap.RECORD_WORDS - 1}"]
-        words = self.read(A["REC_LEVEL"], last - A["REC_LEVEL"] + 1)
+        first = min(last, A["REC_LEVEL"] + protocol.MAX_READ_COUNT - 1)
+        words = self.read(A["REC_LEVEL"], first - A["REC_LEVEL"] + 1)
         if words[0] == 0:
             return None
+        if last > first:  # the rest of the window; the head stays until REC_POP
+            words += self.read(first + 1, last - first)
         rec = words[A["REC_0"] - A["REC_LEVEL"]:]
         index = rec[0] >> 16
         record = Record(
@@ -176,6 +181,7 @@ class Device:
             sum_y=_signed(_join(rec[4:6]), 64), sum_y2=_join(rec[6:9]),
             y_min=_signed(rec[9], 32), y_max=_signed(rec[10], 32),
             saturated=rec[11], out_of_range=rec[12], tstamp=_join(rec[13:15]),
+            residual=_signed(_join(rec[15:17]), 64),
         )
         self.write_reg("REC_POP", index)
         return record
@@ -195,3 +201,83 @@ class Device:
             x=_signed(_join(w[0:3]), 96), y=_signed(_join(w[3:6]), 96), n=w[6],
             heading_raw=w[7], magnitude=_join(w[8:11]), stats=stats,
         )
+
+    # -------------------------------------------------------------- BP network
+    def bp_format(self) -> bp.BpFormat:
+        """The network formats the core was built with (BP_CAPS .. BP_CAPS3)."""
+        c1, c2, c3 = self.read(A["BP_CAPS"], 3)
+        if c1 == 0:
+            raise DeviceError("this core has no BP network (BP_CAPS reads 0)")
+        return bp.BpFormat(nmax=c1 & 0xFF, ww=(c1 >> 8) & 0xFF, xw=(c1 >> 16) & 0xFF,
+                           ow=(c1 >> 24) & 0xFF, hf=c2 & 0xFF, tf=(c2 >> 8) & 0xFF,
+                           fo=(c2 >> 16) & 0xFF, ef=(c2 >> 24) & 0xFF,
+                           ta=c3 & 0xFF, hi=(c3 >> 8) & 0xFF)
+
+    def load_weights(self, net: bp.QuantNet, verify_angles: int = 4) -> None:
+        """Load a quantised network and check it by evaluating it at a few angles.
+
+        The network is checked against the core's formats before anything is written
+        (InputError, nothing written). During the load BP_HIDDEN is 0, so no record is
+        compared with a half-written network; it is set last.
+        """
+        fmt = self.bp_format()
+        if net.fmt != fmt:
+            raise InputError(f"the network is for BP format {net.fmt}, the core has {fmt}")
+        try:
+            net.validate()
+        except ValueError as exc:
+            raise InputError(str(exc)) from None
+        self.write_reg("BP_HIDDEN", 0)
+        for addr, value in net.ram_words():
+            self.write_reg("BP_WEIGHT", (addr << 24) | (value & ((1 << fmt.ww) - 1)))
+        self.write_reg("BP_SHIFT", (net.sh2 << 8) | net.sh1)
+        b2 = net.b2 & ((1 << 64) - 1)
+        self.write_reg("BP_B2_0", b2 & 0xFFFFFFFF)
+        self.write_reg("BP_B2_1", b2 >> 32)
+        self.write_reg("BP_HIDDEN", net.hidden)
+        if self.read_reg("BP_HIDDEN") != net.hidden:
+            raise DeviceError("BP_HIDDEN did not take the network size")
+        angles = [(k * 0x9E3779B9 + 0x1234567) & 0xFFFFFFFF for k in range(verify_angles)]
+        expect, _ = bp.infer(net, angles)
+        for angle, want in zip(angles, expect.tolist(), strict=True):
+            got, _sat = self.bp_eval(angle)
+            if got != want:
+                raise DeviceError(f"network check failed at angle 0x{angle:08X}: the core "
+                                  f"gives {got}, the model {want}")
+
+    def bp_eval(self, angle: int, timeout: float = 2.0) -> tuple[int, bool]:
+        """The network's output at one angle (u32 turn fraction) and its saturated flag."""
+        self.write_reg("BP_EVAL", angle & 0xFFFFFFFF)
+        valid = regmap.bit("STATUS", "BP_EVAL_VALID")
+        deadline = time.monotonic() + timeout
+        while True:
+            st = self.status()
+            if st & valid:
+                break
+            if time.monotonic() > deadline:
+                raise DeviceError("the network evaluation did not finish")
+        lo, hi = self.read(A["BP_OUT_0"], 2)
+        return _signed(_join([lo, hi]), 64), bool(st & regmap.bit("STATUS", "BP_SAT"))
+
+    def bp_sweep(self, grid_log2: int, timeout: float = 60.0) -> dict:
+        """Sweep the network over 2^grid_log2 angles into the accumulator and read the result.
+
+        Returns the accumulator (heading, magnitude, exact sums), the peak grid angle and
+        output, and whether an output saturated.
+        """
+        self.write_reg("BP_GRID", grid_log2)
+        self.write_reg("CTRL", regmap.bit("CTRL", "BP_SWEEP"))
+        done = regmap.bit("STATUS", "BP_DONE") | regmap.bit("STATUS", "HEADING_VALID")
+        deadline = time.monotonic() + timeout
+        while True:
+            st = self.status()
+            if st & done == done and not st & regmap.bit("STATUS", "ACC_BUSY"):
+                break
+            if time.monotonic() > deadline:
+                raise DeviceError("the network sweep did not finish")
+            time.sleep(0.005)
+        peak_angle, lo = self.read(A["BP_PEAK_ANGLE"], 2)
+        return {"acc": self.accumulated(), "grid_log2": self.read_reg("BP_GRID"),
+                "peak_angle": peak_angle,
+                "peak_y": _signed(_join([lo, self.read_reg("BP_PEAK_1")]), 64),
+                "saturated": bool(st & regmap.bit("STATUS", "BP_SAT"))}

@@ -7,8 +7,8 @@ File format (``# nsfpga records v1``)::
     # cpr=460800
     # adc_fs_v=10.0
     # ...more # key=value metadata...
-    index,encoder,gyro_v,t_s,n,sum_y,sum_y2,flags,spread,y_min,y_max,saturated,out_of_range,tstamp
-    0,0,3.1234,0.51,1000,123456789,987654321,0,0,1012,1087,0,0,52
+    index,encoder,gyro_v,t_s,n,sum_y,sum_y2,flags,spread,...,tstamp,residual
+    0,0,3.1234,0.51,1000,123456789,987654321,0,0,...,52,
     ...
     # status=complete
 
@@ -36,7 +36,7 @@ from nsfpga.errors import InputError
 
 FORMAT_LINE = "# nsfpga records v1"
 COLUMNS = ("index", "encoder", "gyro_v", "t_s", "n", "sum_y", "sum_y2", "flags", "spread",
-           "y_min", "y_max", "saturated", "out_of_range", "tstamp")
+           "y_min", "y_max", "saturated", "out_of_range", "tstamp", "residual")
 DEFAULT_CPR = 460_800
 DEFAULT_ADC_BITS = 24
 REQUIRED_COLUMNS = ("encoder", "gyro_v")
@@ -166,6 +166,7 @@ class RecordWriter:
         saturated: int | None = None,
         out_of_range: int | None = None,
         tstamp: int | None = None,
+        residual: int | None = None,
     ) -> None:
         """Append one position's record and flush it to disk.
 
@@ -174,7 +175,8 @@ class RecordWriter:
         t_s: seconds since the start of the seek (default: time since the writer opened);
         spread: encoder count spread over the window; y_min, y_max: extreme samples (LSBs);
         saturated, out_of_range: flagged sample counts; tstamp: the window's first sample
-        number. Fields not given are left empty.
+        number; residual: the core's residual sum S 2^FO - N y(theta) against its loaded BP
+        network (ADC LSB with FO fraction bits). Fields not given are left empty.
         """
         n = int(n)
         sum_y = int(sum_y)
@@ -190,7 +192,7 @@ class RecordWriter:
             str(int(sum_y2)),
             str(int(flags)),
             *("" if v is None else str(int(v))
-              for v in (spread, y_min, y_max, saturated, out_of_range, tstamp)),
+              for v in (spread, y_min, y_max, saturated, out_of_range, tstamp, residual)),
         )
         self._emit(",".join(row) + "\n")
         self.rows_written += 1

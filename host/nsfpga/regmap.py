@@ -12,9 +12,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 ID_MAGIC = 0x4E534647  # "NSFG"
-VERSION = 0x00010000  # major.minor in the upper and lower half-words
+VERSION = 0x00020000  # major.minor in the upper and lower half-words
 NREGS = 128
-RECORD_WORDS = 15
+RECORD_WORDS = 17
 
 
 @dataclass(frozen=True)
@@ -42,7 +42,7 @@ STAT_FIELDS: tuple[tuple[str, int, str], ...] = (
     *((f"{cs}{k}", 3, f"K 2^U sum {'cos' if cs == 'C' else 'sin'} {k} theta")
       for k in range(1, 5) for cs in ("C", "S")),
 )
-STAT_BASE = 0x50
+STAT_BASE = 0x52
 
 
 def _stat_registers() -> tuple[Register, ...]:
@@ -92,6 +92,30 @@ REGISTERS: tuple[Register, ...] = (
     Register("ADC_LIMIT", 0x1A, "rw",
              "Out-of-range threshold: samples with |y| > ADC_LIMIT are counted"),
     Register("REC_POP", 0x21, "wo", "Write the head record's index to remove it"),
+    Register("BP_CAPS", 0x22, "ro",
+             "BP network: [7:0] neurons NMAX, [15:8] weight width WW, [23:16] input width XW, "
+             "[31:24] output width OW"),
+    Register("BP_CAPS2", 0x23, "ro",
+             "BP network: [7:0] hidden fraction bits HF, [15:8] tanh fraction bits TF, "
+             "[23:16] output fraction bits FO, [31:24] coefficient extra bits EF"),
+    Register("BP_CAPS3", 0x24, "ro",
+             "BP network: [7:0] tanh table index bits TA, [15:8] table range 2^HI, HI"),
+    Register("BP_HIDDEN", 0x25, "rw",
+             "Hidden neurons in use, 0 .. NMAX; 0 = no network (records carry no residual)"),
+    Register("BP_SHIFT", 0x26, "rw", "[5:0] first-layer shift SH1, [13:8] output shift SH2"),
+    Register("BP_B2_0", 0x27, "rw", "Output bias b2 [31:0] (ADC LSB, FO fraction bits)"),
+    Register("BP_B2_1", 0x28, "rw", "Output bias b2 [63:32] (bits from OW up are ignored)"),
+    Register("BP_WEIGHT", 0x29, "wo",
+             "Write one weights-RAM word: [31:24] address 4 j + f (f = 0 w1, 1 b1, 2 w2), "
+             "[23:0] value (s(WW))"),
+    Register("BP_GRID", 0x2A, "rw", "Sweep grid: 2^BP_GRID angles, 1 .. PW (reset: PW)"),
+    Register("BP_EVAL", 0x2B, "wo", "Write an angle (2^32 = 360 deg): evaluate the network there"),
+    Register("BP_OUT_0", 0x2C, "ro",
+             "Output of the last BP_EVAL [31:0] (ADC LSB, FO fraction bits)"),
+    Register("BP_OUT_1", 0x2D, "ro", "Output of the last BP_EVAL [63:32] (sign-extended)"),
+    Register("BP_PEAK_ANGLE", 0x2E, "ro", "Sweep: grid angle of the first largest output"),
+    Register("BP_PEAK_0", 0x2F, "ro", "Sweep: the largest output [31:0]"),
+    Register("BP_PEAK_1", 0x3B, "ro", "Sweep: the largest output [63:32] (sign-extended)"),
     Register("ACC_X0", 0x30, "ro", "Sum X [31:0] (K 2^G sum S cos theta)"),
     Register("ACC_X1", 0x31, "ro", "Sum X [63:32]"),
     Register("ACC_X2", 0x32, "ro", "Sum X [95:64] (sign-extended)"),
@@ -120,6 +144,9 @@ REGISTERS: tuple[Register, ...] = (
     Register("REC_12", 0x4D, "ro", "Head record: out-of-range samples (|y| > ADC_LIMIT)"),
     Register("REC_13", 0x4E, "ro", "Head record: time stamp (sample counter) [31:0]"),
     Register("REC_14", 0x4F, "ro", "Head record: time stamp [63:32]"),
+    Register("REC_15", 0x50, "ro",
+             "Head record: residual sum S 2^FO - N y(theta) against the network [31:0]"),
+    Register("REC_16", 0x51, "ro", "Head record: residual sum [63:32] (sign-extended)"),
 )
 
 BITS: tuple[Bit, ...] = (
@@ -127,6 +154,8 @@ BITS: tuple[Bit, ...] = (
     Bit("CTRL", "ABORT", 1, "Stop the seek"),
     Bit("CTRL", "FIFO_CLEAR", 2, "Empty the record FIFO"),
     Bit("CTRL", "HOME", 3, "Arm homing: the next index sets the count to ENC_HOME_VALUE"),
+    Bit("CTRL", "BP_SWEEP", 4,
+        "Sweep the network over the grid into the accumulator (ignored during a seek)"),
     Bit("STATUS", "BUSY", 0, "A seek is running"),
     Bit("STATUS", "DONE", 1, "The last seek ended (for any reason)"),
     Bit("STATUS", "TIMEOUT", 2, "The last seek stopped: a position was not reached in time"),
@@ -135,12 +164,20 @@ BITS: tuple[Bit, ...] = (
     Bit("STATUS", "ACC_BUSY", 5, "The accumulator is working"),
     Bit("STATUS", "ACC_OVERFLOW", 6, "More records than the accumulator holds (2^PW)"),
     Bit("STATUS", "HOMED", 7, "The encoder count has been set by an index since HOME"),
+    Bit("STATUS", "BP_BUSY", 8, "The network is evaluating or sweeping"),
+    Bit("STATUS", "BP_DONE", 9,
+        "The last sweep finished: HEADING, MAG, ACC_ and STAT_ describe the network's curve"),
+    Bit("STATUS", "BP_EVAL_VALID", 10, "BP_OUT holds the output at the last BP_EVAL angle"),
+    Bit("STATUS", "BP_SAT", 11, "An output of the last sweep or BP_EVAL saturated"),
     Bit("REC_0", "FLAG_MOVED", 0, "Record flag: the encoder changed during the window"),
     Bit("REC_0", "FLAG_ILLEGAL", 1, "Record flag: an illegal encoder transition at this position"),
     Bit("REC_0", "FLAG_INDEX_ERR", 2, "Record flag: an index check failed at this position"),
     Bit("REC_0", "FLAG_OVERRUN", 3, "Record flag: an ADC conversion was missed at this position"),
     Bit("REC_0", "FLAG_SATURATED", 4, "Record flag: saturated samples in the window"),
     Bit("REC_0", "FLAG_OUT_OF_RANGE", 5, "Record flag: samples beyond ADC_LIMIT in the window"),
+    Bit("REC_0", "FLAG_RESIDUAL", 6,
+        "Record flag: REC_15/16 hold the residual against the loaded network"),
+    Bit("REC_0", "FLAG_BP_SAT", 7, "Record flag: the network's output saturated at this angle"),
 )
 
 ADDR: dict[str, int] = {r.name: r.addr for r in REGISTERS}
@@ -199,10 +236,23 @@ def markdown() -> str:
         "",
         "## Records",
         "",
-        "REC_0 .. REC_14 show the oldest record in the FIFO without removing it; writing its",
+        "REC_0 .. REC_16 show the oldest record in the FIFO without removing it; writing its",
         "index to REC_POP removes it (only if the index matches, so a retried write is harmless).",
-        "REC_LEVEL, just before them, tells whether a record is there: one READ of 16 words",
-        "from REC_LEVEL fetches the level and the whole record.",
+        "REC_LEVEL, just before them, tells whether a record is there: a READ of 16 words",
+        "from REC_LEVEL fetches the level and REC_0 .. REC_14, a second one REC_15 .. REC_16.",
+        "",
+        "## The BP network",
+        "",
+        "BP_CAPS .. BP_CAPS3 give the formats the core was built with (docs/fixed-point.md,",
+        "\"The BP network\"). To load a network: BP_HIDDEN = 0, one BP_WEIGHT write per RAM",
+        "word, BP_SHIFT, BP_B2_0/1, then BP_HIDDEN = N (records from then on carry residuals).",
+        "BP_EVAL evaluates the network at one angle (STATUS.BP_EVAL_VALID, BP_OUT). CTRL.BP_SWEEP",
+        "evaluates it on the grid and accumulates the outputs as if they were a seek's window",
+        "sums: when STATUS.BP_DONE and STATUS.HEADING_VALID are set, HEADING is the phase of the",
+        "curve's fundamental, MAG its amplitude (scaled as for a seek, with y in place of S),",
+        "STAT_ its exact least-squares sums, BP_PEAK_ANGLE / BP_PEAK its largest grid output.",
+        "The sweep replaces the seek's sums: read them first. Writing weights while the network",
+        "is busy gives undefined outputs.",
         "",
     ]
     return "\n".join(out)

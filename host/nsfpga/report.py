@@ -157,6 +157,8 @@ def text_report(result: Mapping[str, Any]) -> str:
     lines.append(f"residual std       {_volts(result.get('residual_std_v'))}")
     lines.append(f"residual sum       {_volts(result.get('residual_sum_v'))}")
 
+    lines += _methods_lines(result)
+
     der = _derived(result)
     onchip = _num(result.get("onchip_heading_deg"))
     host = _num(result.get("host_formula_heading_deg"))
@@ -189,6 +191,44 @@ def text_report(result: Mapping[str, Any]) -> str:
         why = f" ({status})" if status and status != "complete" else ""
         lines.append(f"WARNING            the records are incomplete{why}")
     return "\n".join(lines) + "\n"
+
+
+def _methods_lines(result: Mapping[str, Any]) -> list[str]:
+    """LS beside BP (``--method bp|all``): each heading with its residual sum and std."""
+    bp = _num(result.get("bp_heading_deg"))
+    if bp is None:
+        return []
+    ls = _num(result.get("ls_heading_deg"))
+    rows = []
+    if ls is not None:
+        rows.append(f"LS heading         {format_dms(ls)}   = {ls:.6f} deg   residual sum "
+                    f"{_volts(result.get('ls_residual_sum_v'))}, std "
+                    f"{_volts(result.get('ls_residual_std_v'))}")
+    rows.append(f"BP heading         {format_dms(bp)}   = {bp:.6f} deg   residual sum "
+                f"{_volts(result.get('bp_residual_sum_v'))}, std "
+                f"{_volts(result.get('bp_residual_std_v'))}")
+    if result.get("fit_method") == "bp":
+        rows.reverse()
+    if ls is not None:
+        rows.append(f"BP - LS            {_arcsec(wrap_deg_diff(bp, ls) * 3600.0)}")
+    rows.append(f"BP network         1:{result.get('bp_hidden')}:1, {result.get('bp_trainer')}, "
+                f"{result.get('bp_epochs_run')} of {result.get('bp_epochs')} epochs "
+                f"({result.get('bp_stop', 'n/a')})")
+    peak = _num(result.get("bp_peak_deg"))
+    if peak is not None:
+        rows.append(f"BP curve peak      {format_dms(peak)}   amplitude "
+                    f"{_volts(result.get('bp_amplitude_v'))}")
+    qh = _num(result.get("bp_quantised_heading_deg"))
+    if qh is not None:
+        dq = _arcsec(wrap_deg_diff(qh, bp) * 3600.0)
+        rows.append(f"BP quantised       {format_dms(qh, 3)}   ({dq} from float64: the "
+                    "FPGA's weights)")
+    mh = _num(result.get("bp_model_heading_deg"))
+    if mh is not None:
+        dm = _arcsec(wrap_deg_diff(mh, bp) * 3600.0)
+        rows.append(f"BP on-chip (model) {format_dms(mh, 3)}   ({dm} from float64: sweep + "
+                    "CORDIC, bit-exact model)")
+    return rows
 
 
 def _jsonable(value: Any) -> Any:

@@ -21,7 +21,9 @@ from nsfpga import regmap
 from nsfpga.device import Accumulated, Device, DeviceInfo, Record
 from nsfpga.errors import DeviceError, InputError
 from nsfpga.estimators import fit_ls, fourier_heading, wrap_deg_diff
-from nsfpga.model import accumulator
+from nsfpga.model import accumulator, bp
+from nsfpga.model import angle as angle_model
+from nsfpga.model.cordic import gain
 from nsfpga.records import RecordWriter
 from nsfpga.report import json_report, text_report
 from nsfpga.transport import open_port
@@ -33,6 +35,7 @@ STATUS_HEADING_VALID = regmap.bit("STATUS", "HEADING_VALID")
 CTRL_START = regmap.bit("CTRL", "START")
 CTRL_ABORT = regmap.bit("CTRL", "ABORT")
 CTRL_FIFO_CLEAR = regmap.bit("CTRL", "FIFO_CLEAR")
+FLAG_RESIDUAL = regmap.bit("REC_0", "FLAG_RESIDUAL")
 ENC_FILTER_S = 100e-9  # encoder glitch filter on the real instrument
 
 
@@ -129,7 +132,8 @@ def run_seek(dev: Device, info: DeviceInfo, positions: int, timing: Timing,
             writer.write(rec.index, rec.encoder, rec.n, rec.sum_y, rec.sum_y2, rec.flags,
                          spread=rec.spread, y_min=rec.y_min, y_max=rec.y_max,
                          saturated=rec.saturated, out_of_range=rec.out_of_range,
-                         tstamp=rec.tstamp)
+                         tstamp=rec.tstamp,
+                         residual=rec.residual if rec.flags & FLAG_RESIDUAL else None)
             volts = rec.sum_y / rec.n * info.lsb_v if rec.n else math.nan
             progress(f"position {rec.index + 1:4d}/{positions}  encoder {rec.encoder:7d}"
                      f" (spread {rec.spread})  gyro {volts:+.6f} V"
@@ -193,6 +197,60 @@ def evaluate(result: SeekResult, info: DeviceInfo) -> dict[str, Any]:
     return out
 
 
+BP_GRID_LOG2 = 12  # the on-chip sweep's grid: 4096 angles, as the host's float64 BP heading
+
+
+def record_residuals(records: list[Record], info: DeviceInfo,
+                     fmt: bp.BpFormat) -> dict[str, Any]:
+    """The residuals the core computed for each record against the network it held."""
+    with_res = [r for r in records if r.flags & FLAG_RESIDUAL and r.n > 0]
+    if not with_res:
+        return {"bp_record_residuals": 0}
+    mean_v = np.array([r.residual / (r.n * 2.0 ** fmt.fo) * info.lsb_v for r in with_res])
+    return {"bp_record_residuals": len(with_res),
+            "bp_record_residual_sum_v": float(mean_v.sum()),
+            "bp_record_residual_std_v": float(np.std(mean_v, ddof=1)) if mean_v.size > 1
+            else 0.0}
+
+
+def onchip_bp(dev: Device, info: DeviceInfo, qnet: bp.QuantNet,
+              grid_log2: int = BP_GRID_LOG2) -> dict[str, Any]:
+    """Load the network, sweep it on chip and read the BP heading, amplitude and peak.
+
+    The results are checked against the bit-exact models (``bp_onchip_matches_model``);
+    the peak is the grid's largest output refined by a parabola through its neighbours,
+    evaluated on chip.
+    """
+    dev.load_weights(qnet)
+    got = dev.bp_sweep(grid_log2)
+    acc = got["acc"]
+    model = bp.sweep(qnet, grid_log2)
+    want = accumulator.accumulate(model["angles"], model["y"], sw=info.sum_width,
+                                  g=info.guard_bits, pw=info.position_bits,
+                                  iters=info.iterations, u=info.unit_exp, zw=info.angle_bits,
+                                  stats=False)
+    m = 1 << grid_log2
+    k2 = gain(info.iterations) ** 2
+    amp_lsb = 2.0 * acc.magnitude / (k2 * 2.0 ** info.guard_bits * m) / 2.0 ** qnet.fmt.fo
+    step = 1 << (32 - grid_log2)
+    y0 = got["peak_y"]
+    ym, _ = dev.bp_eval((got["peak_angle"] - step) % 2**32)
+    yp, _ = dev.bp_eval((got["peak_angle"] + step) % 2**32)
+    den = ym - 2 * y0 + yp
+    frac = 0.5 * (ym - yp) / den if den < 0 else 0.0
+    peak_deg = ((got["peak_angle"] + frac * step) * 360.0 / 2**32) % 360.0
+    return {
+        "bp_onchip_heading_deg": acc.heading_deg,
+        "bp_onchip_amplitude_v": amp_lsb * info.lsb_v,
+        "bp_onchip_peak_deg": peak_deg,
+        "bp_onchip_grid": m,
+        "bp_onchip_saturated": got["saturated"],
+        "bp_onchip_matches_model": bool(
+            acc.heading_raw == want["heading"] and acc.magnitude == want["magnitude"]
+            and got["peak_angle"] == model["peak_angle"] and y0 == model["peak_y"]),
+    }
+
+
 def _sim_timing(profile: Any, info: DeviceInfo, positions: int) -> Timing:
     counts = math.ceil(info.cpr / positions)
     steps = math.ceil(counts / profile.counts_per_step) + 1
@@ -219,6 +277,34 @@ def _serial_timing(args: argparse.Namespace, info: DeviceInfo) -> Timing:
         position_wall_s=args.settle_s + args.index_timeout_s + 10.0,
         enc_filter_clks=max(1, min(255, round(ENC_FILTER_S * clk))),
     )
+
+
+def _report(dev: Device, info: DeviceInfo, result: SeekResult, args: argparse.Namespace,
+            progress: Callable[[str], None]) -> dict[str, Any]:
+    """The seek's report: the LS fit and on-chip checks, and for --method bp/all the BP fit
+    trained on the host, loaded into the core and swept there."""
+    from nsfpga.bp_fit import add_to_report
+
+    report = evaluate(result, info)
+    recs = result.records
+    encoder = np.array([r.encoder for r in recs], dtype=np.int64)
+    theta = angle_model.turn_to_radians(angle_model.count_to_angle(encoder, info.cpr))
+    gyro_v = np.array([r.sum_y / r.n * info.lsb_v for r in recs], dtype=float)
+    method = getattr(args, "method", "ls")
+    fmt = dev.bp_format() if method != "ls" or any(r.flags & FLAG_RESIDUAL for r in recs) \
+        else None
+    if fmt is not None:
+        report.update(record_residuals(recs, info, fmt))
+    if method != "ls":
+        progress(f"BP: training a 1:{args.hidden}:1 network ({args.trainer}, "
+                 f"{args.epochs} epochs) on {len(recs)} positions")
+    out = add_to_report(report, theta, gyro_v, fit_ls(theta, gyro_v), args, info)
+    if out is not None:
+        progress("BP: loading the network into the core and sweeping it")
+        report.update(onchip_bp(dev, info, out["qnet"]))
+        report["bp_onchip_minus_quantised_arcsec"] = wrap_deg_diff(
+            report["bp_onchip_heading_deg"], report["bp_quantised_heading_deg"]) * 3600.0
+    return report
 
 
 def run_seek_command(args: argparse.Namespace) -> int:
@@ -278,6 +364,8 @@ def run_seek_command(args: argparse.Namespace) -> int:
                 writer.finish("complete")
             else:
                 writer.finish(f"incomplete: {result.reason}")
+            report = _report(dev, info, result, args, progress) if len(result.records) >= 4 \
+                else None
     finally:
         if sim is not None:
             sim.close()
@@ -286,9 +374,11 @@ def run_seek_command(args: argparse.Namespace) -> int:
     if not result.complete:
         print(f"nsfpga: error: seek cut off after {len(result.records)} of {args.positions} "
               f"positions ({result.reason}); records kept in {records_file}", file=sys.stderr)
-        if len(result.records) < 4:
-            return 1
-    report = evaluate(result, info)
+    if report is None:
+        if result.complete:
+            print(f"nsfpga: error: {len(result.records)} positions are too few to fit "
+                  "(at least 4)", file=sys.stderr)
+        return 1
     report.update({
         "source": source,
         "records_file": records_file,

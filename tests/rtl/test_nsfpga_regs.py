@@ -13,6 +13,7 @@ from cocotb.triggers import ClockCycles, ReadOnly, RisingEdge
 from hdl_runner import rtl_sources, run_block
 from nsfpga import regmap
 from nsfpga.model import accumulator as acc_model
+from nsfpga.model import bp as bp_model
 
 A = regmap.ADDR
 PARAMS = {"CLK_HZ": 12_345_678, "CPR": 460800, "ADC_FS_UV": 10_000_000}
@@ -20,11 +21,13 @@ CW, DW, NW, G, ITER, PW, FW, TSW = 19, 24, 20, 16, 30, 12, 8, 48
 SW, QW = DW + NW, 2 * DW - 1 + NW
 XW = SW + G + 2 + PW
 MW = XW + 2
+BP = bp_model.DEFAULT
+RW = max(SW + BP.fo, NW + BP.ow) + 1
 
 
 FIELDS = (("index", 16), ("flags", 16), ("count", CW), ("spread", CW), ("n", NW),
           ("sum", SW), ("sumsq", QW), ("min", DW), ("max", DW), ("sat", NW), ("oor", NW),
-          ("tstamp", TSW))
+          ("tstamp", TSW), ("residual", RW))
 
 
 def pack_record(**values: int) -> int:
@@ -42,7 +45,9 @@ async def reset(dut) -> None:
                  "seq_timeout", "seq_aborted", "pos_index", "enc_count", "enc_illegal_count",
                  "enc_homed", "enc_index_err_count", "adc_overruns", "adc_last", "rec_valid",
                  "rec_data", "rec_level", "acc_busy", "acc_heading_valid", "acc_overflow",
-                 "acc_stats", "acc_x", "acc_y", "acc_n", "acc_heading", "acc_magnitude"):
+                 "acc_stats", "acc_x", "acc_y", "acc_n", "acc_heading", "acc_magnitude",
+                 "bp_busy", "bp_done", "bp_eval_valid", "bp_sat", "bp_eval_y", "bp_peak_angle",
+                 "bp_peak_y"):
         getattr(dut, name).value = 0
     dut.rst.value = 1
     await ClockCycles(dut.clk, 3)
@@ -74,7 +79,8 @@ async def write(dut, addr: int, value: int) -> dict[str, int]:
     dut.reg_wr.value = 0
     await ReadOnly()
     pulses = {n: int(getattr(dut, n).value)
-              for n in ("ctl_start", "ctl_abort", "ctl_fifo_clear", "ctl_home", "rec_pop")}
+              for n in ("ctl_start", "ctl_abort", "ctl_fifo_clear", "ctl_home", "rec_pop",
+                        "ctl_bp_sweep", "ctl_bp_eval", "bp_w_en")}
     pulses["writable"] = writable
     await RisingEdge(dut.clk)
     return pulses
@@ -107,7 +113,7 @@ async def writable_map_matches(dut):
     widths = {"NPOS": PW + 1, "STEP_INT": CW, "WINDOW_N": NW, "STEP_HALF": 16,
               "STABLE_CLKS": 16, "ENC_FILTER": FW, "ENC_HOME_VALUE": CW, "ADC_LIMIT": DW}
     for reg in regmap.REGISTERS:
-        if reg.access != "rw":
+        if reg.access != "rw" or reg.name.startswith("BP_"):
             continue
         value = rng.getrandbits(32)
         await write(dut, reg.addr, value)
@@ -118,11 +124,11 @@ async def writable_map_matches(dut):
 @cocotb.test()
 async def ctrl_pulses(dut):
     await reset(dut)
-    for bitname in ("START", "ABORT", "FIFO_CLEAR", "HOME"):
+    for bitname in ("START", "ABORT", "FIFO_CLEAR", "HOME", "BP_SWEEP"):
         mask = regmap.bit("CTRL", bitname)
         pulses = await write(dut, A["CTRL"], mask)
         key = {"START": "ctl_start", "ABORT": "ctl_abort", "FIFO_CLEAR": "ctl_fifo_clear",
-               "HOME": "ctl_home"}
+               "HOME": "ctl_home", "BP_SWEEP": "ctl_bp_sweep"}
         for name, v in pulses.items():
             if name.startswith("ctl_"):
                 assert v == (name == key[bitname]), (bitname, name)
@@ -136,7 +142,9 @@ async def status_bits(dut):
     await reset(dut)
     names = {"seq_busy": "BUSY", "seq_done": "DONE", "seq_timeout": "TIMEOUT",
              "seq_aborted": "ABORTED", "acc_heading_valid": "HEADING_VALID",
-             "acc_busy": "ACC_BUSY", "acc_overflow": "ACC_OVERFLOW", "enc_homed": "HOMED"}
+             "acc_busy": "ACC_BUSY", "acc_overflow": "ACC_OVERFLOW", "enc_homed": "HOMED",
+             "bp_busy": "BP_BUSY", "bp_done": "BP_DONE", "bp_eval_valid": "BP_EVAL_VALID",
+             "bp_sat": "BP_SAT"}
     for sig, bitname in names.items():
         getattr(dut, sig).value = 1
         assert await read(dut, A["STATUS"]) == regmap.bit("STATUS", bitname)
@@ -164,6 +172,8 @@ async def record_window_and_pop(dut):
         assert (w[9], w[10]) == (f["min"] & 0xFFFFFFFF, f["max"] & 0xFFFFFFFF)
         assert (w[11], w[12]) == (f["sat"], f["oor"])
         assert w[13] | w[14] << 32 == f["tstamp"]
+        res = f["residual"] - (1 << RW) if f["residual"] >> (RW - 1) else f["residual"]
+        assert w[15] | w[16] << 32 == res & ((1 << 64) - 1)
         wrong = await write(dut, A["REC_POP"], f["index"] ^ 1)
         assert wrong["rec_pop"] == 0
         right = await write(dut, A["REC_POP"], f["index"])
@@ -222,6 +232,57 @@ async def stat_words(dut):
             assert got == res[field.lower()], field
     caps2 = await read(dut, A["CAPS2"])
     assert (caps2 & 0xFF, caps2 >> 8 & 0xFF) == (acc_model.default_u(SW, G), PW)
+
+
+@cocotb.test()
+async def bp_registers(dut):
+    """BP configuration, weight writes, evaluation pulses and the network's read-back words."""
+    await reset(dut)
+    rng = random.Random(5)
+    c1, c2, c3 = [await read(dut, A[n]) for n in ("BP_CAPS", "BP_CAPS2", "BP_CAPS3")]
+    assert (c1 & 0xFF, c1 >> 8 & 0xFF, c1 >> 16 & 0xFF, c1 >> 24) == (BP.nmax, BP.ww, BP.xw,
+                                                                      BP.ow)
+    assert (c2 & 0xFF, c2 >> 8 & 0xFF, c2 >> 16 & 0xFF, c2 >> 24) == (BP.hf, BP.tf, BP.fo,
+                                                                      BP.ef)
+    assert (c3 & 0xFF, c3 >> 8 & 0xFF) == (BP.ta, BP.hi)
+    assert await read(dut, A["BP_GRID"]) == PW
+    for value, expect in ((0, 0), (5, 5), (BP.nmax, BP.nmax), (BP.nmax + 1, BP.nmax),
+                          (0xFFFFFFFF, BP.nmax)):
+        await write(dut, A["BP_HIDDEN"], value)
+        assert await read(dut, A["BP_HIDDEN"]) == expect
+    for value, expect in ((0, 1), (1, 1), (7, 7), (PW, PW), (PW + 1, PW), (31, PW)):
+        await write(dut, A["BP_GRID"], value)
+        assert await read(dut, A["BP_GRID"]) == expect
+    for _ in range(5):
+        sh1, sh2 = rng.randrange(64), rng.randrange(64)
+        await write(dut, A["BP_SHIFT"], sh2 << 8 | sh1 | 0xFFFF0000 | 0xC0C0)
+        assert await read(dut, A["BP_SHIFT"]) == sh2 << 8 | sh1
+        assert (int(dut.cfg_bp_sh1.value), int(dut.cfg_bp_sh2.value)) == (sh1, sh2)
+        b2 = rng.randrange(-(1 << (BP.ow - 1)), 1 << (BP.ow - 1))
+        await write(dut, A["BP_B2_0"], b2 & 0xFFFFFFFF)
+        await write(dut, A["BP_B2_1"], (b2 >> 32) & 0xFFFFFFFF)
+        got = await read(dut, A["BP_B2_0"]) | await read(dut, A["BP_B2_1"]) << 32
+        assert got == b2 & ((1 << 64) - 1)
+        assert dut.cfg_bp_b2.value.to_signed() == b2
+    for _ in range(8):
+        addr, value = rng.randrange(4 * BP.nmax), rng.getrandbits(BP.ww)
+        pulses = await write(dut, A["BP_WEIGHT"], addr << 24 | value)
+        assert pulses["bp_w_en"] == 1
+        assert (int(dut.bp_w_addr.value), int(dut.bp_w_data.value)) == (addr, value)
+        pulses = await write(dut, A["BP_EVAL"], angle := rng.getrandbits(32))
+        assert pulses["ctl_bp_eval"] == 1 and pulses["bp_w_en"] == 0
+        assert int(dut.bp_eval_angle.value) == angle
+    for _ in range(5):
+        y = rng.randrange(-(1 << (BP.ow - 1)), 1 << (BP.ow - 1))
+        peak = rng.randrange(-(1 << (BP.ow - 1)), 1 << (BP.ow - 1))
+        dut.bp_eval_y.value = y & ((1 << BP.ow) - 1)
+        dut.bp_peak_y.value = peak & ((1 << BP.ow) - 1)
+        dut.bp_peak_angle.value = pa = rng.getrandbits(32)
+        out = await read(dut, A["BP_OUT_0"]) | await read(dut, A["BP_OUT_1"]) << 32
+        assert out == y & ((1 << 64) - 1)
+        got = await read(dut, A["BP_PEAK_0"]) | await read(dut, A["BP_PEAK_1"]) << 32
+        assert got == peak & ((1 << 64) - 1)
+        assert await read(dut, A["BP_PEAK_ANGLE"]) == pa
 
 
 def test_nsfpga_regs(sim: str) -> None:

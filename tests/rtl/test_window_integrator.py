@@ -83,12 +83,16 @@ class In:
     ready: int = 0
 
 
+SQ_LAT = 2     # the y^2 pipeline: the record comes SQ_LAT clocks after the last sample
+
+
 @dataclass
 class Ref:
     """Clock-level reference of the protocol (one call of edge() per rising edge)."""
 
     w: Widths
     state: str = "idle"
+    fin: int = 0                    # clocks left in "fin" (the y^2 pipeline draining)
     n: int = 0
     rem: int = 0
     tag: int = 0
@@ -134,6 +138,11 @@ class Ref:
                 if self.rem == 0:
                     self.tag = i.tag
                     self._finish()
+                    self.state, self.fin = "fin", SQ_LAT
+        elif self.state == "fin":
+            self.fin -= 1
+            if self.fin == 0:
+                self.state = "out"
         elif i.ready:
             self.accepted.append(self.rec)
             self.state = "idle"
@@ -378,8 +387,10 @@ def from_log(clocks: list[In], w: Widths) -> tuple[list[im.InstrumentRecord], li
                 win.ys, win.sats, win.cs, limit=win.limit, cpr=w.cpr, tstamp=t,
                 count_at_start=win.c_start, dw=w.dw, nw=w.nw, tsw=w.tsw, tag=tag))
             wins.append(win)
-            # busy until the first clock after `last` with tready (the accept), then idle
-            k = next(j for j in range(last + 1, len(clocks)) if clocks[j].ready) + 1
+            # busy until the first clock with tready once the record is out (SQ_LAT clocks
+            # after the last sample, at once for N = 0): the accept; then idle
+            first_out = last + 1 + (SQ_LAT if n else 0)
+            k = next(j for j in range(first_out, len(clocks)) if clocks[j].ready) + 1
             continue
         k += 1
     return recs, wins
@@ -583,6 +594,9 @@ async def full_scale_largest_n(dut) -> None:
         await FallingEdge(dut.clk)                     # the N-th sample was taken
         dut.s_axis_tvalid.value = 0
         dut.s_axis_tuser.value = 0
+        for _ in range(SQ_LAT):                        # the last y^2 on its way
+            assert int(dut.m_axis_tvalid.value) == 0 and int(dut.busy.value) == 1
+            await FallingEdge(dut.clk)
         assert int(dut.m_axis_tvalid.value) == 1
         exp_s, exp_q = nmax * y, nmax * y * y          # im.window without a 1M-long list
         assert int(dut.m_axis_n.value) == nmax

@@ -1,0 +1,96 @@
+"""Training time of the 1:5:1 network on 90 points, 2000 epochs (issue 5, point 4).
+
+Ours (nsfpga.training, Levenberg-Marquardt) beside scipy.optimize.least_squares(method="lm")
+on the same network from the same initial weights (max_nfev = epochs, default tolerances),
+and scikit-learn's MLPRegressor (1:5:1 tanh, lbfgs, no L2 penalty, its own initialisation).
+Data: the paper scenario (90 positions, 3.23 V, 2.1 mV noise), one seek per seed. Prints
+per-trainer total time, the time ratio against ours and the final residual (sum of squared
+errors in normalised units), and on how many seeds ours is at least as accurate as scipy's.
+
+    .venv/bin/python bench/bp_training.py [--seeds 20] [--quick]
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+import warnings
+
+import numpy as np
+from scipy.optimize import least_squares
+from sklearn.exceptions import ConvergenceWarning
+from sklearn.neural_network import MLPRegressor
+
+from nsfpga import training as T
+
+N_POS, HIDDEN, EPOCHS = 90, 5, 2000
+
+
+def scenario(seed: int) -> tuple[np.ndarray, np.ndarray]:
+    rng = np.random.default_rng(seed)
+    th = 2 * np.pi * np.arange(N_POS) / N_POS
+    psi = rng.uniform(0, 2 * np.pi)
+    return th, 0.1 + 3.23 * np.cos(th - psi) + rng.normal(0, 2.1e-3, N_POS)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", type=int, default=20)
+    ap.add_argument("--quick", action="store_true", help="5 seeds")
+    args = ap.parse_args()
+    seeds = 5 if args.quick else args.seeds
+    tot = {"ours": 0.0, "scipy": 0.0, "sklearn": 0.0}
+    sse = {k: [] for k in tot}
+    iters = {k: [] for k in tot}
+    for seed in range(seeds):
+        th, y = scenario(seed)
+        x = T.normalise_x(th)
+        off, scale = T.normalisation(y)
+        yn = (y - off) / scale
+        net0 = T.initial_network(HIDDEN, seed, x, yn)
+        t0 = time.perf_counter()
+        r = T.train(th, y, HIDDEN, EPOCHS, "lm", seed=seed, init=net0)
+        tot["ours"] += time.perf_counter() - t0
+        sse["ours"].append(r.sse)
+        iters["ours"].append(r.epochs_run)
+
+        def fun(p: np.ndarray, x: np.ndarray = x, yn: np.ndarray = yn) -> np.ndarray:
+            return T._forward(p, x, HIDDEN)[1] - yn
+
+        def jac(p: np.ndarray, x: np.ndarray = x) -> np.ndarray:
+            return T.jacobian(p, x)
+
+        t0 = time.perf_counter()
+        s = least_squares(fun, net0.params(), jac=jac, method="lm", max_nfev=EPOCHS)
+        tot["scipy"] += time.perf_counter() - t0
+        sse["scipy"].append(2 * s.cost)
+        iters["scipy"].append(s.nfev)
+
+        m = MLPRegressor(hidden_layer_sizes=(HIDDEN,), activation="tanh", solver="lbfgs",
+                         alpha=0.0, max_iter=EPOCHS, tol=1e-12, random_state=seed)
+        t0 = time.perf_counter()
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", ConvergenceWarning)
+            m.fit(x[:, None], yn)
+        tot["sklearn"] += time.perf_counter() - t0
+        e = m.predict(x[:, None]) - yn
+        sse["sklearn"].append(float(e @ e))
+        iters["sklearn"].append(m.n_iter_)
+    ok = sum(a <= b * (1 + 1e-6) for a, b in zip(sse["ours"], sse["scipy"], strict=True))
+    print(f"1:{HIDDEN}:1 network, {N_POS} points, {EPOCHS} epochs max, {seeds} seeks "
+          "(paper scenario, 2.1 mV noise)")
+    print(f"{'trainer':34s} {'total s':>8s} {'ratio':>6s} {'median SSE':>11s} "
+          f"{'worst SSE':>10s} {'mean iters':>10s}")
+    names = {"ours": "nsfpga LM (numpy)", "scipy": "scipy least_squares lm (MINPACK)",
+             "sklearn": "sklearn MLPRegressor lbfgs"}
+    for k in tot:
+        print(f"{names[k]:34s} {tot[k]:8.3f} {tot[k] / tot['ours']:6.2f} "
+              f"{np.median(sse[k]):11.4g} {max(sse[k]):10.4g} {np.mean(iters[k]):10.1f}")
+    print(f"ours at least as accurate as scipy (SSE <= scipy's): {ok} of {seeds} seeks")
+    floor = N_POS * (2.1e-3 / 3.23) ** 2
+    print(f"(SSE in units of the half range squared; the noise floor is about "
+          f"n (sigma / half range)^2 = {floor:.3g})")
+
+
+if __name__ == "__main__":
+    main()

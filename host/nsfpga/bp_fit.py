@@ -1,0 +1,206 @@
+"""The BP heading: fit a 1:N:1 network to a seek and take the heading from the fitted curve.
+
+heading = atan2(sum f(theta_k) sin theta_k, sum f(theta_k) cos theta_k) over a uniform grid
+of 4096 angles: the phase of the fitted curve's fundamental, the LS convention (psi where
+y = R + A cos(theta - psi) peaks, see :func:`nsfpga.estimators.fit_ls`); amplitude = the
+fundamental's amplitude 2/K |sum f e^(i theta)|; peak = the angle of the curve's maximum
+(grid argmax refined by golden-section search).
+
+:func:`bp_report` is shared by ``nsfpga fit`` and ``nsfpga seek``: it trains, quantises for
+bp_infer, evaluates the quantised network in float64 and the on-chip computation on the
+bit-exact models (sweep of model.bp on a 2^10 grid fed to model.accumulator.accumulate).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from nsfpga import training
+from nsfpga.errors import InputError
+from nsfpga.estimators import Fit, wrap_deg_diff
+from nsfpga.model import accumulator, bp
+from nsfpga.training import Network
+
+GRID = 4096
+MODEL_GRID_LOG2 = 12  # the core's sweep grid, 4096 = GRID angles
+METHODS = ("ls", "bp", "all")
+_GOLD = (math.sqrt(5.0) - 1.0) / 2.0
+
+
+@dataclass
+class BpFit:
+    heading_deg: float
+    peak_deg: float
+    amplitude: float
+    residuals: np.ndarray = field(repr=False)
+    residual_sum: float
+    residual_std: float  # standard deviation of the residual series (ddof = 1)
+    rss: float
+    epochs_run: int
+    trainer: str
+    network: Network = field(repr=False)
+    hidden: int = 0
+    epochs: int = 0
+    stop: str = ""
+    seed: int = 0
+
+
+def curve_heading(func: Any, grid: int = GRID) -> tuple[float, float]:
+    """(heading in degrees [0, 360), amplitude) of a curve's fundamental on a uniform grid."""
+    th = 2 * np.pi * np.arange(grid) / grid
+    f = np.asarray(func(th), dtype=np.float64)
+    s, c = float(f @ np.sin(th)), float(f @ np.cos(th))
+    return math.degrees(math.atan2(s, c)) % 360.0, 2.0 / grid * math.hypot(s, c)
+
+
+def peak_deg(func: Any, grid: int = GRID) -> float:
+    """The angle (degrees) of the curve's maximum: grid argmax, then golden-section."""
+    th = 2 * np.pi * np.arange(grid) / grid
+    k = int(np.argmax(func(th)))
+    step = 2 * np.pi / grid
+    a, b = th[k] - step, th[k] + step
+
+    def f(t: float) -> float:
+        return float(func(np.array([t]))[0])
+
+    c, d = b - _GOLD * (b - a), a + _GOLD * (b - a)
+    fc, fd = f(c), f(d)
+    for _ in range(60):
+        if fc > fd:
+            b, d, fd = d, c, fc
+            c = b - _GOLD * (b - a)
+            fc = f(c)
+        else:
+            a, c, fc = c, d, fd
+            d = a + _GOLD * (b - a)
+            fd = f(d)
+    return math.degrees((a + b) / 2) % 360.0
+
+
+def fit_bp(theta_rad: Any, y: Any, hidden: int = training.DEFAULT_HIDDEN,
+           epochs: int = training.DEFAULT_EPOCHS, trainer: str = "lm", seed: int = 0,
+           lr: float = training.DEFAULT_LR, goal: float = training.DEFAULT_GOAL) -> BpFit:
+    """Train the network on (theta, y) and take the heading from the fitted curve."""
+    th = np.asarray(theta_rad, dtype=np.float64)
+    yy = np.asarray(y, dtype=np.float64)
+    res = training.train(th, yy, hidden, epochs, trainer, lr, goal, seed)
+    net = res.network
+    heading, amp = curve_heading(net)
+    r = yy - net(th)
+    return BpFit(heading_deg=heading, peak_deg=peak_deg(net), amplitude=amp, residuals=r,
+                 residual_sum=float(np.sum(r)),
+                 residual_std=float(np.std(r, ddof=1)) if r.size > 1 else 0.0,
+                 rss=float(r @ r), epochs_run=res.epochs_run, trainer=trainer, network=net,
+                 hidden=int(hidden), epochs=int(epochs), stop=res.stop, seed=int(seed))
+
+
+def model_heading_deg(q: bp.QuantNet, grid_log2: int = MODEL_GRID_LOG2) -> float:
+    """The on-chip BP heading on the bit-exact models: sweep, accumulate, vector."""
+    sw = bp.sweep(q, grid_log2)
+    res = accumulator.accumulate(sw["angles"].tolist(), sw["y"].tolist(), stats=False)
+    return int(res["heading"]) * 360.0 / 2**32
+
+
+def _adc(adc: Any) -> tuple[float, int]:
+    if isinstance(adc, tuple | list):
+        return float(adc[0]), int(adc[1])
+    bits = getattr(adc, "adc_bits", None)
+    if bits is None:
+        bits = adc.sample_width
+    return float(adc.adc_fs_v), int(bits)
+
+
+def check_options(opts: Any) -> None:
+    """InputError for impossible BP options (before a seek is started)."""
+    method = getattr(opts, "method", "ls")
+    if method not in METHODS:
+        raise InputError(f"--method must be one of {', '.join(METHODS)}, got {method!r}")
+    training.check_settings(getattr(opts, "hidden", training.DEFAULT_HIDDEN),
+                            getattr(opts, "epochs", training.DEFAULT_EPOCHS),
+                            getattr(opts, "trainer", "lm"),
+                            getattr(opts, "lr", training.DEFAULT_LR),
+                            getattr(opts, "goal", training.DEFAULT_GOAL))
+    if getattr(opts, "seed", 0) < 0:
+        raise InputError(f"--seed must be >= 0, got {opts.seed}")
+    if getattr(opts, "weights_out", None) and method == "ls":
+        raise InputError("--weights-out needs --method bp or all (it writes the BP network)")
+
+
+def bp_report(theta_rad: Any, y_v: Any, opts: Any, adc: Any) -> dict[str, Any]:
+    """Train, quantise and evaluate; returns {"keys": bp_* JSON keys, "fit": BpFit,
+    "qnet": QuantNet, "weights": the weights-file document}.
+
+    opts: anything with hidden, epochs, trainer, lr, goal, seed (argparse args); adc:
+    (adc_fs_v, adc_bits) or an object with adc_fs_v and adc_bits / sample_width.
+    """
+    from nsfpga import weights
+
+    check_options(opts)
+    fs_v, bits = _adc(adc)
+    th = np.asarray(theta_rad, dtype=np.float64)
+    yv = np.asarray(y_v, dtype=np.float64)
+    bfit = fit_bp(th, yv, opts.hidden, opts.epochs, opts.trainer, opts.seed, opts.lr,
+                  opts.goal)
+    q, real = weights.quantise_network(bfit.network, th, yv, fs_v, bits)
+    deq = bp.dequantise(q)
+    lsb = weights.lsb_v(fs_v, bits)
+    q_heading, _ = curve_heading(lambda t: bp.float_eval(deq, t))
+    m_heading = model_heading_deg(q)
+    keys = {
+        "bp_heading_deg": bfit.heading_deg,
+        "bp_residual_sum_v": bfit.residual_sum,
+        "bp_residual_std_v": bfit.residual_std,
+        "bp_peak_deg": bfit.peak_deg,
+        "bp_amplitude_v": bfit.amplitude,
+        "bp_hidden": bfit.hidden,
+        "bp_epochs": bfit.epochs,
+        "bp_epochs_run": bfit.epochs_run,
+        "bp_trainer": bfit.trainer,
+        "bp_stop": bfit.stop,
+        "bp_seed": bfit.seed,
+        "bp_quantised_heading_deg": q_heading,
+        "bp_quantisation_arcsec": wrap_deg_diff(q_heading, bfit.heading_deg) * 3600.0,
+        "bp_model_heading_deg": m_heading,
+        "bp_model_minus_quantised_arcsec": wrap_deg_diff(m_heading, q_heading) * 3600.0,
+    }
+    train_info = {"trainer": bfit.trainer, "hidden": bfit.hidden, "epochs": bfit.epochs,
+                  "epochs_run": bfit.epochs_run, "stop": bfit.stop, "seed": bfit.seed,
+                  "lr": float(opts.lr), "goal": float(opts.goal), "points": int(th.size),
+                  "rss_v2": bfit.rss, "heading_deg": bfit.heading_deg,
+                  "quantised_heading_deg": q_heading, "model_heading_deg": m_heading}
+    net = bfit.network
+    doc = weights.document(q, real, net.y_off / lsb, net.y_scale / lsb, fs_v, bits, train_info)
+    return {"keys": keys, "fit": bfit, "qnet": q, "weights": doc}
+
+
+def add_to_report(report: dict[str, Any], theta_rad: Any, y_v: Any, ls_fit: Fit, opts: Any,
+                  adc: Any) -> dict[str, Any] | None:
+    """The shared tail of ``fit`` and ``seek``: ls_* keys, for bp/all the bp_* keys, then
+    --weights-out and --plot. Returns the :func:`bp_report` dict (None for --method ls)."""
+    method = getattr(opts, "method", "ls")
+    report["fit_method"] = method
+    report["ls_heading_deg"] = ls_fit.heading_deg
+    report["ls_residual_sum_v"] = ls_fit.residual_sum_v
+    r = np.asarray(ls_fit.residuals, dtype=np.float64)
+    report["ls_residual_std_v"] = float(np.std(r, ddof=1)) if r.size > 1 else 0.0
+    out = None
+    if method in ("bp", "all"):
+        out = bp_report(theta_rad, y_v, opts, adc)
+        report.update(out["keys"])
+        wpath = getattr(opts, "weights_out", None)
+        if wpath:
+            from nsfpga.weights import save_weights
+
+            save_weights(wpath, out["weights"])
+            report["bp_weights_file"] = str(wpath)
+    ppath = getattr(opts, "plot", None)
+    if ppath:
+        from nsfpga.plot import plot_fit
+
+        plot_fit(ppath, theta_rad, y_v, ls_fit, None if out is None else out["fit"])
+        report["plot_file"] = str(ppath)
+    return out

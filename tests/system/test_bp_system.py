@@ -1,0 +1,130 @@
+"""The BP network in the simulated instrument (the Verilated top over its pty UART).
+
+Loads quantised networks through the real register path and checks, against the bit-exact
+models: single evaluations, the sweep's accumulator (heading, magnitude, exact sums) and
+peak, the per-record residuals of a seek, the 0.5" budget of the on-chip BP heading
+against float64 of the same weights, and that a network the core cannot hold is refused
+with nothing written.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from nsfpga import seek as seek_mod
+from nsfpga.device import Device
+from nsfpga.errors import InputError
+from nsfpga.model import accumulator as acc_model
+from nsfpga.model import angle as angle_model
+from nsfpga.model import bp
+from nsfpga.records import RecordWriter
+from nsfpga.simulator import SimProfile, SimulatedInstrument
+from nsfpga.transport import open_port
+
+GRID = 10
+
+
+def realistic_net(rng: np.random.Generator, fmt: bp.BpFormat, hidden: int,
+                  amp_lsb: float, bias_lsb: float) -> bp.QuantNet:
+    """A trained-like network: random first layer, output layer fitted to R + A cos."""
+    theta = np.linspace(0, 2 * np.pi, 90, endpoint=False)
+    y = bias_lsb + amp_lsb * np.cos(theta - rng.uniform(0, 2 * np.pi))
+    off, scale = (y.max() + y.min()) / 2, (y.max() - y.min()) / 2
+    w1, b1 = rng.normal(0, 3, hidden), rng.normal(0, 1.5, hidden)
+    h = np.c_[np.tanh(np.outer(theta / np.pi - 1, w1) + b1), np.ones(90)]
+    c = np.linalg.solve(h.T @ h + 1e-4 * np.eye(hidden + 1), h.T @ ((y - off) / scale))
+    return bp.quantise(w1, b1, c[:hidden] * scale, off + c[hidden] * scale, fmt)
+
+
+def float_heading_deg(net: bp.QuantNet, grid_log2: int) -> float:
+    theta = bp.grid_angles(grid_log2) / 2**32 * 2 * np.pi
+    f = bp.float_eval(bp.dequantise(net), theta)
+    return math.degrees(math.atan2(float(f @ np.sin(theta)), float(f @ np.cos(theta)))) % 360
+
+
+def arcsec(a: float, b: float) -> float:
+    return ((a - b + 180.0) % 360.0 - 180.0) * 3600.0
+
+
+@pytest.fixture(scope="module")
+def instrument():
+    with SimulatedInstrument(SimProfile(), heading_deg=123.4, seed=5, noise_mv=2.1) as sim:
+        with open_port(sim.port, 115200) as link:
+            dev = Device(link)
+            yield dev, dev.identify()
+
+
+def test_bp_format_matches_the_model(instrument) -> None:
+    dev, _info = instrument
+    assert dev.bp_format() == bp.DEFAULT
+
+
+def test_evaluations_and_sweep_bit_exact(instrument) -> None:
+    dev, info = instrument
+    fmt = dev.bp_format()
+    rng = np.random.default_rng(11)
+    for hidden, amp, bias in ((5, 0.32 * 2**23, 0.1 * 2**23), (1, 900.0, -0.8 * 2**23),
+                              (fmt.nmax, 0.05 * 2**23, 0.5 * 2**23)):
+        net = realistic_net(rng, fmt, hidden, amp, bias)
+        dev.load_weights(net)
+        for angle in (0, (1 << 32) - 1, *map(int, rng.integers(0, 1 << 32, 3))):
+            y, sat = dev.bp_eval(angle)
+            want, want_sat = bp.infer(net, angle)
+            assert (y, sat) == (int(want[0]), bool(want_sat[0]))
+        got = dev.bp_sweep(GRID)
+        model = bp.sweep(net, GRID)
+        acc = acc_model.accumulate(model["angles"], model["y"], sw=info.sum_width,
+                                   g=info.guard_bits, pw=info.position_bits,
+                                   iters=info.iterations, u=info.unit_exp,
+                                   zw=info.angle_bits)
+        assert got["acc"].heading_raw == acc["heading"]
+        assert got["acc"].magnitude == acc["magnitude"]
+        assert (got["acc"].x, got["acc"].y, got["acc"].n) == (acc["acc_x"], acc["acc_y"],
+                                                              1 << GRID)
+        assert got["acc"].stats == {k: acc[k] for k in acc_model.STAT_FIELDS}
+        assert (got["peak_angle"], got["peak_y"]) == (model["peak_angle"], model["peak_y"])
+        assert not got["saturated"]
+        # the on-chip BP heading against float64 of the same weights: the 0.5" budget
+        err = arcsec(got["acc"].heading_deg, float_heading_deg(net, GRID))
+        assert abs(err) < 0.5, f"on-chip BP heading {err:.4f} arcsec from float64"
+
+
+def test_refused_network_writes_nothing(instrument) -> None:
+    dev, _info = instrument
+    fmt = dev.bp_format()
+    net = realistic_net(np.random.default_rng(3), fmt, 4, 1e5, 0.0)
+    dev.load_weights(net)
+    before = dev.bp_eval(0x12345678)
+    too_many = realistic_net(np.random.default_rng(4), bp.BpFormat(nmax=64), 40, 1e5, 0.0)
+    wrong_format = realistic_net(np.random.default_rng(5), bp.BpFormat(ww=20), 4, 1e5, 0.0)
+    out_of_range = bp.QuantNet(w1=[1 << 30] * 4, b1=[0] * 4, w2=[1] * 4, b2=0, sh1=0, sh2=0,
+                               fmt=fmt)
+    for bad in (too_many, wrong_format, out_of_range):
+        with pytest.raises(InputError):
+            dev.load_weights(bad)
+        assert dev.read_reg("BP_HIDDEN") == net.hidden
+        assert dev.bp_eval(0x12345678) == before
+
+
+def test_seek_records_carry_residuals(instrument, tmp_path: Path) -> None:
+    dev, info = instrument
+    fmt = dev.bp_format()
+    net = realistic_net(np.random.default_rng(7), fmt, 5, 3.23 / info.lsb_v, 0.0)
+    dev.load_weights(net)
+    positions = 12
+    timing = seek_mod._sim_timing(SimProfile(), info, positions)
+    seek_mod.configure(dev, info, positions, timing)
+    writer = RecordWriter("sim", cpr=info.cpr, adc_fs_v=info.adc_fs_v,
+                          adc_bits=info.sample_width, folder=tmp_path, meta={})
+    result = seek_mod.run_seek(dev, info, positions, timing, writer, lambda _m: None)
+    writer.finish("complete")
+    assert result.complete and len(result.records) == positions
+    for rec in result.records:
+        assert rec.flags & seek_mod.FLAG_RESIDUAL
+        theta = int(angle_model.count_to_angle(rec.encoder, info.cpr))
+        y, _ = bp.infer(net, theta)
+        assert rec.residual == bp.residual(rec.sum_y, rec.n, int(y[0]), fmt)
