@@ -8,14 +8,22 @@ The network maps the normalised encoder angle to the normalised gyro output::
 
 Two trainers (both deterministic for a given seed, same initial weights):
 
-* ``lm``: Levenberg-Marquardt on the sum of squared errors E = sum (f(x_i) - y_n,i)^2 with
-  the analytic Jacobian J: each epoch solves (J^T J + mu I) dp = -J^T r; a step is taken
-  when it lowers E (gain ratio rho > 0), then mu *= max(1/3, 1 - (2 rho - 1)^3), else
-  mu *= nu, nu *= 2 (Nielsen's damping rule; mu starts at 1e-3 max diag(J^T J)). Stops at
-  ``epochs`` epochs; or when E <= goal ("goal"); or on convergence ("converged": an
-  accepted step whose actual and predicted reductions of E are both at most 1e-10 E, or
-  whose size is at most 1e-12 of the weights' norm); or |J^T r|_inf <= 1e-14 points
-  ("gradient"); or mu beyond 1e10 max diag(J^T J), no step lowers E ("mu_max").
+* ``lm``: Levenberg-Marquardt on the sum of squared errors E = sum (f(x_i) - y_n,i)^2 by
+  variable projection: the output layer (w2, b2) is linear, so for every hidden layer
+  (w1, b1) it is set to its least-squares optimum (SVD of the hidden outputs and a column
+  of ones; singular values <= RCOND s_max dropped) and LM runs on the 2N hidden weights
+  only, with Kaufman's Jacobian J = P_perp dF/d(w1, b1) (P_perp projects out the span of
+  the hidden outputs). Each epoch solves (J^T J + mu D) dp = -J^T r; a step is taken when
+  it lowers E (gain ratio rho > 0), then mu *= max(1/3, 1 - (2 rho - 1)^3), else
+  mu *= nu, nu *= 2 (Nielsen's rule; mu starts at MU_START). D = max diag(J^T J) I for
+  the first SCALE_AFTER epochs (while the fit finds its basin), then Marquardt's scaling
+  D = diag(max(diag(J^T J), SCALE_FLOOR max diag(J^T J))), which lets a neuron whose
+  columns have become small (a steep tanh) still move. The initial output layer is
+  replaced by its optimum for the initial hidden layer. Stops at ``epochs`` epochs; or
+  when E <= goal ("goal"); or on convergence ("converged": an accepted step whose actual
+  and predicted reductions of E are both at most FTOL E, or whose size is at most XTOL of
+  the hidden weights' norm); or |J^T r|_inf <= GTOL times the number of points
+  ("gradient"); or mu beyond MU_MAX with no step lowering E ("mu_max").
 * ``delta``: the paper's plain delta rule: online gradient descent, one step per point
   in the data order, w <- w + lr e df/dw with e = y_n - f(x); stops when the squared error
   accumulated over an epoch d = sum e^2 falls below ``goal`` or at ``epochs``. The paper
@@ -43,7 +51,9 @@ DEFAULT_HIDDEN = 5
 DEFAULT_EPOCHS = 2000
 DEFAULT_LR = 0.05
 DEFAULT_GOAL = 0.0
-MU_START, MU_MAX = 1e-3, 1e10
+MU_START, MU_MAX = 1e-2, 1e10
+RCOND = 1e-10
+SCALE_AFTER, SCALE_FLOOR = 100, 1e-6
 FTOL, XTOL, GTOL = 1e-10, 1e-12, 1e-14
 
 
@@ -164,18 +174,39 @@ def jacobian(p: np.ndarray, x: np.ndarray) -> np.ndarray:
     return np.hstack((d * x[:, None], d, t, np.ones((x.size, 1))))
 
 
+def _linear_layer(w: np.ndarray, x: np.ndarray, y: np.ndarray, a: np.ndarray
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+    """Hidden outputs into a[:, :n] (a[:, n] = 1), then the output layer by least squares.
+
+    Returns (U, c, r, E): U an orthonormal basis of the columns of a (SVD; directions with
+    singular value <= RCOND s_max dropped), c = (w2, b2) minimising E, r = a c - y.
+    """
+    n = w.size // 2
+    h = a[:, :n]
+    np.multiply(x[:, None], w[:n], out=h)
+    np.add(h, w[n:], out=h)
+    np.tanh(h, out=h)
+    u, s, vt = np.linalg.svd(a, full_matrices=False)
+    if s[-1] <= RCOND * s[0]:
+        k = int(np.count_nonzero(s > RCOND * s[0]))
+        u, s, vt = u[:, :k], s[:k], vt[:k]
+    q = y @ u
+    r = u @ q
+    r -= y
+    return u, (q / s) @ vt, r, float(r @ r)
+
+
 def _train_lm(p: np.ndarray, x: np.ndarray, y: np.ndarray, epochs: int,
               goal: float) -> tuple[np.ndarray, int, str, list[float]]:
     n = (p.size - 1) // 3
     m = x.size
+    w = p[:2 * n].copy()
+    a, a_n = np.ones((m, n + 1)), np.ones((m, n + 1))
+    jac = np.empty((m, 2 * n))
+    jw, jb = jac[:, :n], jac[:, n:]
     xc = x[:, None]
-    jac = np.ones((m, 3 * n + 1))
-    jw1, jb1, jw2 = jac[:, :n], jac[:, n:2 * n], jac[:, 2 * n:3 * n]
-    idx = np.arange(3 * n + 1)
-    t, f = _forward(p, x, n)
-    r = f - y
-    sse = float(r @ r)
-    mu = -1.0
+    u, c, r, sse = _linear_layer(w, x, y, a)
+    mu = MU_START
     nu = 2.0
     hist: list[float] = []
     stop = "epochs"
@@ -184,32 +215,30 @@ def _train_lm(p: np.ndarray, x: np.ndarray, y: np.ndarray, epochs: int,
         if sse <= goal:
             stop = "goal"
             break
-        np.multiply(t, t, out=jb1)
-        np.subtract(1.0, jb1, out=jb1)
-        np.multiply(jb1, p[2 * n:3 * n], out=jb1)
-        np.multiply(jb1, xc, out=jw1)
-        jw2[...] = t
+        t = a[:, :n]
+        np.multiply(t, t, out=jb)
+        np.subtract(1.0, jb, out=jb)
+        np.multiply(jb, c[:n], out=jb)
+        np.multiply(jb, xc, out=jw)
         grad = r @ jac
-        if float(np.max(np.abs(grad))) <= GTOL * m:
+        if float(np.abs(grad).max()) <= GTOL * m:
             stop = "gradient"
             break
-        jtj = jac.T @ jac
-        diag = np.diagonal(jtj).copy()
-        if mu < 0.0:
-            mu = MU_START * float(diag.max())
+        jk = jac - u @ (u.T @ jac)
+        jtj = jk.T @ jk
+        diag = jtj.diagonal()
+        dmax = max(float(diag.max()), 1e-300)
+        damp = np.full(2 * n, dmax) if k < SCALE_AFTER else np.maximum(diag, SCALE_FLOOR * dmax)
         k += 1
         while True:
-            jtj[idx, idx] = diag + mu
             try:
-                dp = -np.linalg.solve(jtj, grad)
+                dp = np.linalg.solve(jtj + np.diag(mu * damp), grad)
             except np.linalg.LinAlgError:
                 dp = None
             if dp is not None:
-                pred = float(mu * (dp @ dp) - grad @ dp)
-                pn = p + dp
-                tn, fn = _forward(pn, x, n)
-                rn = fn - y
-                sse_n = float(rn @ rn)
+                pred = float(grad @ dp) + mu * float((dp * damp) @ dp)
+                wn = w - dp
+                u_n, c_n, r_n, sse_n = _linear_layer(wn, x, y, a_n)
                 rho = (sse - sse_n) / pred if pred > 0.0 else -1.0
                 if rho > 0.0:
                     mu *= max(1.0 / 3.0, 1.0 - (2.0 * rho - 1.0) ** 3)
@@ -217,19 +246,20 @@ def _train_lm(p: np.ndarray, x: np.ndarray, y: np.ndarray, epochs: int,
                     break
             mu *= nu
             nu *= 2.0
-            if mu > MU_MAX * max(float(diag.max()), 1.0):
+            if mu > MU_MAX:
                 hist.append(sse)
-                return p, k, "mu_max", hist
+                return np.concatenate((w, c)), k, "mu_max", hist
         small_f = sse - sse_n <= FTOL * sse and pred <= FTOL * sse
-        small_x = float(np.linalg.norm(dp)) <= XTOL * (float(np.linalg.norm(p)) + XTOL)
-        p, t, r, sse = pn, tn, rn, sse_n
+        small_x = float(dp @ dp) <= (XTOL * (math.sqrt(float(w @ w)) + XTOL)) ** 2
+        w, u, c, r, sse = wn, u_n, c_n, r_n, sse_n
+        a, a_n = a_n, a
         hist.append(sse)
         if small_f or small_x:
             stop = "converged"
             break
     if stop == "epochs" and sse <= goal:
         stop = "goal"
-    return p, k, stop, hist
+    return np.concatenate((w, c)), k, stop, hist
 
 
 def _train_delta(p: np.ndarray, x: np.ndarray, y: np.ndarray, epochs: int, lr: float,

@@ -93,3 +93,19 @@ def test_bad_data_and_few_points_warning():
         training.train(TH, y)
     with pytest.warns(training.FewPointsWarning):
         training.train(TH[:10], sinusoid(1.0)[:10], hidden=5, epochs=5)
+
+
+@pytest.mark.parametrize("psi, seed", [(12.0, 0), (194.9167, 4), (300.0, 7)])
+def test_lm_reaches_scipy_lm_or_better(psi, seed):
+    optimize = pytest.importorskip("scipy.optimize")
+    y = sinusoid(psi, 2.1e-3, seed=seed)
+    x = training.normalise_x(TH)
+    off, scale = training.normalisation(y)
+    yn = (y - off) / scale
+    net0 = training.initial_network(5, seed, x, yn)
+    ours = training.train(TH, y, 5, 2000, "lm", init=net0)
+    ref = optimize.least_squares(lambda p: training._forward(p, x, 5)[1] - yn, net0.params(),
+                                 jac=lambda p: training.jacobian(p, x), method="lm",
+                                 max_nfev=2000)
+    assert ours.sse <= 2 * ref.cost * (1 + 1e-9)
+    assert ours.stop in ("epochs", "converged", "gradient", "mu_max")
