@@ -57,7 +57,7 @@ def synth(w: int, it: int, zw: int, pipe: int, target: str) -> dict[str, int]:
 
 def timing(it: int, pipe: int) -> tuple[int, int]:
     """(latency in clocks, clocks per operation) of the RTL (see rtl/cordic.v)."""
-    return it + 2, 1 if pipe else it + 3
+    return (it + 2, 1) if pipe else (2 * it + 2, 2 * it + 3)
 
 
 def main() -> int:

@@ -21,9 +21,11 @@
 // Priority when idle: a record, then the sweep's next point, then a pending evaluation.
 //
 // Timing: an evaluation takes bp_infer's latency (see bp_infer.v); a record with a network
-// takes that plus NW + 2 clocks for the residual (a serial shift-and-add multiply of N y),
-// without one it passes in 2 clocks; a sweep point is held until the accumulator accepts it
-// (one per 6 (ITER + 3) clocks, seek_accumulator.v).
+// takes that plus NW + 2 clocks for the residual (a serial shift-and-add multiply of N y:
+// one bit of N per clock, y doubled in a register, so one RW-bit add per clock),
+// without one it passes in 2 clocks; a sweep point takes one more clock (the peak test on
+// registered values) and is then held until the accumulator accepts it
+// (one per 6 (2 ITER + 3) clocks, seek_accumulator.v).
 //
 // Formats: theta u32 turn fraction; S s(SW); N u(NW); y s(OW) (bp_infer.v); the sweep feeds
 // y sign-extended to s(SW) as the accumulator's window sum (needs OW <= SW).
@@ -97,7 +99,7 @@ module bp_engine #(
     output wire                 busy
 );
     localparam [2:0] S_IDLE = 3'd0, S_START = 3'd1, S_INFER = 3'd2, S_RESID = 3'd3,
-                     S_REC_OUT = 3'd4, S_PT_OUT = 3'd5;
+                     S_REC_OUT = 3'd4, S_PT_OUT = 3'd5, S_PT_PEAK = 3'd6;
     localparam [1:0] SRC_REC = 2'd0, SRC_PT = 2'd1, SRC_EVAL = 2'd2;
     localparam NCW = $clog2(NW + 1);
 
@@ -116,6 +118,7 @@ module bp_engine #(
     reg  signed [OW-1:0] y;
     reg             sat;
     reg  signed [RW-1:0] prod;
+    reg  signed [RW-1:0] yshift;    // y 2^bitn: doubled each step (no variable shift)
     reg  [NCW-1:0]  bitn;
     reg  signed [RW-1:0] residual;
     reg             res_valid;
@@ -151,7 +154,7 @@ module bp_engine #(
         .busy(inf_busy)
     );
 
-    wire signed [RW-1:0] y_wide   = {{(RW - OW){y[OW-1]}}, y};
+    wire signed [RW-1:0] y_wide   = {{(RW - OW){inf_out_y[OW-1]}}, inf_out_y};
     wire signed [RW-1:0] s_scaled = {{(RW - SW - FO){sum[SW-1]}}, sum, {FO{1'b0}}};
 
     assign s_rec_tready = state == S_IDLE && !sweep_active;
@@ -169,6 +172,7 @@ module bp_engine #(
             y            <= {OW{1'b0}};
             sat          <= 1'b0;
             prod         <= {RW{1'b0}};
+            yshift       <= {RW{1'b0}};
             bitn         <= {NCW{1'b0}};
             residual     <= {RW{1'b0}};
             res_valid    <= 1'b0;
@@ -231,21 +235,12 @@ module bp_engine #(
                     sat <= inf_out_sat;
                     case (src)
                         SRC_REC: begin
-                            prod  <= {RW{1'b0}};
-                            bitn  <= {NCW{1'b0}};
-                            state <= S_RESID;
+                            prod   <= {RW{1'b0}};
+                            yshift <= y_wide;
+                            bitn   <= {NCW{1'b0}};
+                            state  <= S_RESID;
                         end
-                        SRC_PT: if (!sweep_active) begin
-                            state <= S_IDLE;
-                        end else begin
-                            if (k == {(PW + 1){1'b0}} ||
-                                $signed(inf_out_y) > $signed(peak_y)) begin
-                                peak_y     <= inf_out_y;
-                                peak_angle <= angle;
-                            end
-                            if (inf_out_sat) sweep_sat <= 1'b1;
-                            state <= S_PT_OUT;
-                        end
+                        SRC_PT: state <= sweep_active ? S_PT_PEAK : S_IDLE;
                         default: begin
                             eval_y     <= inf_out_y;
                             eval_sat   <= inf_out_sat;
@@ -260,10 +255,22 @@ module bp_engine #(
                         res_valid <= 1'b1;
                         state     <= S_REC_OUT;
                     end else begin
-                        if (nsamp[0]) prod <= prod + (y_wide <<< bitn);
-                        nsamp <= nsamp >> 1;
+                        if (nsamp[0]) prod <= prod + yshift;
+                        yshift <= yshift <<< 1;
+                        nsamp  <= nsamp >> 1;
                         bitn  <= bitn + 1'b1;
                     end
+                end
+                // the peak test compares registers only (y, peak_y), for timing
+                S_PT_PEAK: if (!sweep_active) begin
+                    state <= S_IDLE;
+                end else begin
+                    if (k == {(PW + 1){1'b0}} || $signed(y) > $signed(peak_y)) begin
+                        peak_y     <= y;
+                        peak_angle <= angle;
+                    end
+                    if (sat) sweep_sat <= 1'b1;
+                    state <= S_PT_OUT;
                 end
                 S_REC_OUT: if (m_rec_tready && m_acc_tready) state <= S_IDLE;
                 S_PT_OUT: if (!sweep_active) begin

@@ -23,30 +23,30 @@
 // Architecture
 //   Three weight RAMs (w1, b1, w2; NMAX x WW, synchronous write, registered read) and one
 //   neuron pipeline that takes one neuron per clock:
-//     1 RAM read w1_j, b1_j          2 w1_j x (product register)   3 + b1_j 2^(XW-1)
-//     4 >>> SH1                      5 |h|, sign                   6 ROM read, saturation test
-//     7 ROM word registered          8 C2 u (product)              9 q = C1 + ..
-//    10 q u (product)               11 C0 2^EF + .. + 2^(EF-1)    12 >>> EF, min, TSAT
-//    13 sign, RAM read w2_j         14 w2_j t (product)           15 acc += w2_j t
-//   then the output: 16 (acc 2) >>> SH2, 17 (.. + 1) >>> 1 (= the rounded shift), 18 + b2,
-//   19 saturation into the output register. Every multiply has registered signed operands
-//   and a registered product (MULT18X18D on ECP5, SB_MAC16 on iCE40); every stage holds at
-//   most one multiply, one wide add or one variable shift.
-//   Yosys 0.70 (defaults): ECP5 1109 LUT4, 1001 FF, 9 MULT18X18D, 2 DP16KD (the ROM), 36
-//   TRELLIS_DPR16X4 (the weight RAMs); iCE40 (synth_ice40 -dsp, before the ROM register
-//   stage) 1307 LUT4, 807 FF, 12 SB_MAC16, 14 SB_RAM40_4K. nextpnr-ecp5 (25k, speed 6, out
-//   of context): 86.6 MHz; the critical path is the fabric adder that joins the DSP partial
-//   products of the 24 x 23 w2 t (mul2dsp splits every operand wider than 18 bits).
+//     1 RAM read w1_j, b1_j          2-4 w1_j x (bp_mul)            5 + b1_j 2^(XW-1)
+//     6 >>> SH1                      7 |h|, sign                    8 ROM read, saturation test
+//     9 ROM word registered      10-12 C2 u (bp_mul)               13 q = C1 + ..
+//    14-16 q u (bp_mul)             17 C0 2^EF + .. + 2^(EF-1)     18 >>> EF, min, TSAT
+//    19 sign, RAM read w2_j      20-22 w2_j t (bp_mul)             23 acc += w2_j t
+//   then the output: 24 (acc 2) >>> SH2, 25 (.. + 1) >>> 1 (= the rounded shift), 26 + b2,
+//   27 saturation into the output register. Every multiply is a bp_mul: explicit 18 x 18
+//   partial products (one MULT18X18D on ECP5 / SB_MAC16 on iCE40 each, registered operands
+//   and products), then one register stage per fabric adder that joins them (the chunks of
+//   the first operand, then those of the second); every stage holds at most one multiply,
+//   one wide add or one variable shift.
+//   Yosys 0.70 (defaults): ECP5 1111 LUT4 + 245 CCU2C, 1689 FF, 11 MULT18X18D, 2 DP16KD (the
+//   ROM), 36 TRELLIS_DPR16X4 (the weight RAMs); nextpnr-ecp5 (25k, speed 6, out of context,
+//   seed 1): 131 MHz (86.6 MHz before the split into bp_mul).
 //
 // Timing
 //   One evaluation at a time. s_axis_tready = !busy && !m_axis_tvalid (from registers, no
 //   combinational path). Accepted at rising edge t, the neurons are issued at edges
 //   t + 1 .. t + max(NH, 1) and the result is in the output register after edge
-//   t + max(NH, 1) + 18: m_axis_tvalid is high from then and holds (with
-//   m_axis_tdata/tuser/tsat stable) until m_axis_tready. Taken at edge t + max(NH, 1) + 19
-//   at the earliest (latency max(NH, 1) + 19 clocks), the next angle is accepted at edge
-//   t + max(NH, 1) + 20 at the earliest: throughput one evaluation per max(NH, 1) + 20
-//   clocks (52 for NH = 32; a 2^12-point sweep ~ 213 000 clocks) with m_axis_tready high.
+//   t + max(NH, 1) + 26: m_axis_tvalid is high from then and holds (with
+//   m_axis_tdata/tuser/tsat stable) until m_axis_tready. Taken at edge t + max(NH, 1) + 27
+//   at the earliest (latency max(NH, 1) + 27 clocks), the next angle is accepted at edge
+//   t + max(NH, 1) + 28 at the earliest: throughput one evaluation per max(NH, 1) + 28
+//   clocks (60 for NH = 32; a 2^12-point sweep ~ 246 000 clocks) with m_axis_tready high.
 //   busy is high from the accepting edge until the result is in the output register.
 //   cfg_hidden is sampled at the accepting edge; cfg_sh1, cfg_sh2 and cfg_b2 must hold
 //   while busy. Weight writes while busy give an undefined result (of that evaluation only);
@@ -173,8 +173,8 @@ module bp_infer #(
     // ------------------------------------------------------------------ control
     // Each issued slot travels the neuron pipeline with a valid bit v (a neuron) and a last
     // bit l (the evaluation's final slot; for NH = 0 one slot with v = 0, l = 1). v[k], l[k]:
-    // the stage-k registers hold that slot. fin[k]: output stage 15 + k holds the result.
-    localparam integer NST = 15;
+    // the stage-k registers hold that slot. fin[k]: output stage 23 + k holds the result.
+    localparam integer NST = 23;
     localparam [NHW-1:0] NMAX_H = NMAX_I[NHW-1:0];
 
     wire take_in  = s_axis_tvalid && s_axis_tready;
@@ -234,7 +234,7 @@ module bp_infer #(
                 j <= j + 1'b1;
                 if (is_last) issuing <= 1'b0;
             end
-            if (v[12]) j2 <= j2 + 1'b1;
+            if (v[18]) j2 <= j2 + 1'b1;
             if (fin[2]) begin
                 busy          <= 1'b0;
                 m_axis_tvalid <= 1'b1;
@@ -252,25 +252,27 @@ module bp_infer #(
         rd_b1 <= mem_b1[j];
     end
 
-    // 2: w1 x
-    reg signed [WW+XW-1:0] p2;
-    reg signed [WW-1:0]    b1_2;
+    // 2-4: w1 x (bp_mul, three register stages); b1 alongside
+    wire signed [WW+XW-1:0] p2;
+    reg  signed [WW-1:0]    b1_2a, b1_2b, b1_2;
+    bp_mul #(.AW(WW), .BW(XW)) u_mul_w1x (.clk(clk), .ce(1'b1), .a(rd_w1), .b(x_r), .p(p2));
     always @(posedge clk) begin
-        p2   <= rd_w1 * x_r;
-        b1_2 <= rd_b1;
+        b1_2a <= rd_b1;
+        b1_2b <= b1_2a;
+        b1_2  <= b1_2b;
     end
 
-    // 3: + b1 2^(XW-1)
+    // 5: + b1 2^(XW-1)
     wire signed [PW-1:0] p2_x = {p2[WW+XW-1], p2};
     wire signed [PW-1:0] b1_x = {{2{b1_2[WW-1]}}, b1_2, {(XW-1){1'b0}}};
     reg  signed [PW-1:0] s3;
     always @(posedge clk) s3 <= p2_x + b1_x;
 
-    // 4: h = .. >>> SH1
+    // 6: h = .. >>> SH1
     reg signed [PW-1:0] h4;
     always @(posedge clk) h4 <= s3 >>> cfg_sh1;
 
-    // 5: |h| (fits: h > -2^(PW-2)), sign
+    // 7: |h| (fits: h > -2^(PW-2)), sign
     reg [PW-1:0] a5;
     reg          n5;
     always @(posedge clk) begin
@@ -278,7 +280,7 @@ module bp_infer #(
         n5 <= h4[PW-1];
     end
 
-    // 6: coefficients of segment a >> FB, u = a mod 2^FB, saturation test a >= 2^(HF+HI)
+    // 8: coefficients of segment a >> FB, u = a mod 2^FB, saturation test a >= 2^(HF+HI)
     wire [RomW-1:0] rom_data;
     bp_tanh_rom #(.TA(TA), .C0W(C0W), .C1W(C1W), .C2W(C2W)) u_rom (
         .clk(clk), .addr(a5[HF+HI-1:FB]), .data(rom_data)
@@ -291,7 +293,7 @@ module bp_infer #(
         n6 <= n5;
     end
 
-    // 7: the ROM word into fabric registers (the block RAM's clock-to-out is long)
+    // 9: the ROM word into fabric registers (the block RAM's clock-to-out is long)
     reg        [C0W-1:0] c0_6;
     reg        [C1W-1:0] c1_6;
     reg signed [C2W-1:0] c2_6;
@@ -307,22 +309,23 @@ module bp_infer #(
     end
     wire signed [FB:0] u6_s = {1'b0, u6r};
 
-    // 8: C2 u
-    reg signed [M1W-1:0] m1_7;
-    reg        [C1W-1:0] c1_7;
-    reg        [C0W-1:0] c0_7;
-    reg        [FB-1:0]  u7;
-    reg                  s7, n7;
+    // 10-12: C2 u (bp_mul, three register stages); the rest alongside
+    localparam integer D8W = C1W + C0W + FB + 2;
+    wire signed [M1W-1:0] m1_7;
+    wire        [C1W-1:0] c1_7;
+    wire        [C0W-1:0] c0_7;
+    wire        [FB-1:0]  u7;
+    wire                  s7, n7;
+    reg         [D8W-1:0] d8a, d8b, d8;
+    bp_mul #(.AW(C2W), .BW(FB + 1)) u_mul_c2u (.clk(clk), .ce(1'b1), .a(c2_6), .b(u6_s), .p(m1_7));
     always @(posedge clk) begin
-        m1_7 <= c2_6 * u6_s;
-        c1_7 <= c1_6;
-        c0_7 <= c0_6;
-        u7   <= u6r;
-        s7   <= s6r;
-        n7   <= n6r;
+        d8a <= {c1_6, c0_6, u6r, s6r, n6r};
+        d8b <= d8a;
+        d8  <= d8b;
     end
+    assign {c1_7, c0_7, u7, s7, n7} = d8;
 
-    // 9: q = C1 + (C2 u) >>> FB
+    // 13: q = C1 + (C2 u) >>> FB
     wire signed [QW-1:0] c1_x  = {{(QW - C1W){1'b0}}, c1_7};
     wire signed [QW-1:0] m1_sh = {{(QW - C2W - 1){m1_7[M1W-1]}}, m1_7[M1W-1:FB]};
     reg  signed [QW-1:0] q8;
@@ -338,18 +341,21 @@ module bp_infer #(
     end
     wire signed [FB:0] u8_s = {1'b0, u8};
 
-    // 10: q u
-    reg signed [M2W-1:0] m2_9;
-    reg        [C0W-1:0] c0_9;
-    reg                  s9, n9;
+    // 14-16: q u (bp_mul, three register stages); the rest alongside
+    localparam integer D10W = C0W + 2;
+    wire signed [M2W-1:0]  m2_9;
+    wire        [C0W-1:0]  c0_9;
+    wire                   s9, n9;
+    reg         [D10W-1:0] d10a, d10b, d10;
+    bp_mul #(.AW(QW), .BW(FB + 1)) u_mul_qu (.clk(clk), .ce(1'b1), .a(q8), .b(u8_s), .p(m2_9));
     always @(posedge clk) begin
-        m2_9 <= q8 * u8_s;
-        c0_9 <= c0_8;
-        s9   <= s8;
-        n9   <= n8;
+        d10a <= {c0_8, s8, n8};
+        d10b <= d10a;
+        d10  <= d10b;
     end
+    assign {c0_9, s9, n9} = d10;
 
-    // 11: C0 2^EF + (q u) >>> FB + 2^(EF-1) (the constant fills C0 2^EF's zero low bits)
+    // 17: C0 2^EF + (q u) >>> FB + 2^(EF-1) (the constant fills C0 2^EF's zero low bits)
     wire signed [VW-1:0] c0_x  = {{(VW - C0W - EF){1'b0}}, c0_9, 1'b1, {(EF-1){1'b0}}};
     wire signed [VW-1:0] m2_sh = {{(VW - QW - 1){m2_9[M2W-1]}}, m2_9[M2W-1:FB]};
     reg  signed [VW-1:0] v10;
@@ -360,7 +366,7 @@ module bp_infer #(
         n10 <= n9;
     end
 
-    // 12: |t| = TSAT when saturated, else min(.. >>> EF, 2^TF - 1); both constants are
+    // 18: |t| = TSAT when saturated, else min(.. >>> EF, 2^TF - 1); both constants are
     // 2^TF - 1. The sum is >= 0 (C0 >= 0 and every segment has C1 >= |C2|, so q >= 0).
     wire signed [VW-1:0] v_sh = v10 >>> EF;
     wire                 v_big = v_sh > TMAX;
@@ -371,7 +377,7 @@ module bp_infer #(
         n11  <= n10;
     end
 
-    // 13: t with the sign of h; w2 of the same neuron
+    // 19: t with the sign of h; w2 of the same neuron
     reg signed [TW-1:0] t12;
     reg signed [WW-1:0] rd_w2;
     always @(posedge clk) begin
@@ -379,17 +385,17 @@ module bp_infer #(
         rd_w2 <= mem_w2[j2];
     end
 
-    // 14: w2 t
-    reg signed [M3W-1:0] m3_13;
-    always @(posedge clk) m3_13 <= rd_w2 * t12;
+    // 20-22: w2 t (bp_mul, three register stages)
+    wire signed [M3W-1:0] m3_13;
+    bp_mul #(.AW(WW), .BW(TW)) u_mul_w2t (.clk(clk), .ce(1'b1), .a(rd_w2), .b(t12), .p(m3_13));
 
-    // 15: acc += w2 t
+    // 23: acc += w2 t
     reg signed [ACW-1:0] acc;
     wire signed [ACW-1:0] m3_x = {{NHW{m3_13[M3W-1]}}, m3_13};
     always @(posedge clk) begin
         if (take_in)
             acc <= {ACW{1'b0}};
-        else if (v[14])
+        else if (v[22])
             acc <= acc + m3_x;
     end
 

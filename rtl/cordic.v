@@ -41,19 +41,22 @@
 //   s_axis_z, m_axis_z: u32 turn fraction (2^32 = 360 deg). Internal z: u(ZW) turn fraction,
 //   read as signed for the sign test.
 //
-// Timing, PIPELINED = 0 (iterative)
+// Timing, PIPELINED = 0 (iterative, two clocks per micro-rotation)
 //   s_axis_tready is high only when the core is idle (nothing in flight and the previous
 //   result taken). The input is registered at the accepting edge t; edge t + 1 does the
-//   pre-rotation; edges t + 2 .. t + ITER + 1 the micro-rotations. m_axis_tvalid is high from
-//   edge t + ITER + 1 and holds (with m_axis_x/y/z stable) until m_axis_tready; the result
-//   can be taken at edge t + ITER + 2 at the earliest: latency ITER + 2 clocks. The core is
-//   idle again the clock after the result is taken: one operation every ITER + 3 clocks.
-// Timing, PIPELINED = 1 (pipelined)
+//   pre-rotation; micro-rotation i takes edges t + 2 + 2 i (the shifted x >>> i, y >>> i,
+//   atan_i and d into registers) and t + 3 + 2 i (the three adds), so that the variable
+//   barrel shift and the W-bit add are in different clocks (100 MHz on ECP5 speed 6 for
+//   W = 84). m_axis_tvalid is high from edge t + 2 ITER + 1 and holds (with m_axis_x/y/z
+//   stable) until m_axis_tready; the result can be taken at edge t + 2 ITER + 2 at the
+//   earliest: latency 2 ITER + 2 clocks. The core is idle again the clock after the result
+//   is taken: one operation every 2 ITER + 3 clocks.
+// Timing, PIPELINED = 1 (pipelined, one micro-rotation per stage)
 //   ITER + 2 register stages (input, pre-rotation, one per micro-rotation) that all advance
 //   together when the last stage is empty or its result is taken:
 //   s_axis_tready = !m_axis_tvalid || m_axis_tready (combinational from m_axis_tready).
 //   A stall (m_axis_tvalid && !m_axis_tready) holds the whole pipeline and its output.
-//   Same latency, ITER + 2 clocks (accepted at edge t, valid after edge t + ITER + 1, taken
+//   Latency ITER + 2 clocks (accepted at edge t, valid after edge t + ITER + 1, taken
 //   at edge t + ITER + 2 at the earliest); one operation per clock.
 //
 // Parameters
@@ -204,10 +207,11 @@ module cordic #(
             localparam integer LAST_I = ITER - 1;
             localparam [IW-1:0] LAST = LAST_I[IW-1:0];
 
-            localparam [1:0] S_IDLE = 2'd0;
-            localparam [1:0] S_PRE  = 2'd1;
-            localparam [1:0] S_ROT  = 2'd2;
-            localparam [1:0] S_DONE = 2'd3;
+            localparam [2:0] S_IDLE  = 3'd0;
+            localparam [2:0] S_PRE   = 3'd1;
+            localparam [2:0] S_SHIFT = 3'd2;
+            localparam [2:0] S_ROT   = 3'd3;
+            localparam [2:0] S_DONE  = 3'd4;
 
             // The table as one flat constant vector, entry i at [i*ZW +: ZW].
             wire [ITER*ZW-1:0] rom;
@@ -216,20 +220,20 @@ module cordic #(
                 assign rom[k*ZW +: ZW] = atan_zw(k);
             end
 
-            reg        [1:0]    state;
+            reg        [2:0]    state;
             reg        [IW-1:0] it;
             reg                 mode;
             reg signed [W-1:0]  x;
             reg signed [W-1:0]  y;
             reg        [ZW-1:0] z;
+            // micro-rotation it, first clock: its shifted operands, angle and direction
+            reg signed [W-1:0]  xs;
+            reg signed [W-1:0]  ys;
+            reg        [ZW-1:0] atan;
+            reg                 d;
+            // rotate: 90 < z < 270 deg, judged on the input angle when it is taken
+            reg                 flip_rot;
 
-            wire [ZW-1:0] atan = rom[it*ZW +: ZW];
-
-            wire signed [W-1:0] xs = x >>> it;
-            wire signed [W-1:0] ys = y >>> it;
-            wire                d  = mode ? y[W-1] : ~z[ZW-1];
-
-            wire flip_rot = (z > Z_90) && (z < Z_270);
             wire flip_vec = x[W-1];
             wire flip     = mode ? flip_vec : flip_rot;
 
@@ -247,10 +251,11 @@ module cordic #(
                     state <= S_IDLE;
                 end else begin
                     case (state)
-                        S_IDLE: if (s_axis_tvalid) state <= S_PRE;
-                        S_PRE:  state <= S_ROT;
-                        S_ROT:  if (it == LAST) state <= S_DONE;
-                        S_DONE: if (m_axis_tready) state <= S_IDLE;
+                        S_IDLE:  if (s_axis_tvalid) state <= S_PRE;
+                        S_PRE:   state <= S_SHIFT;
+                        S_SHIFT: state <= S_ROT;
+                        S_ROT:   state <= (it == LAST) ? S_DONE : S_SHIFT;
+                        S_DONE:  if (m_axis_tready) state <= S_IDLE;
                         default: state <= S_IDLE;
                     endcase
                 end
@@ -259,12 +264,13 @@ module cordic #(
             always @(posedge clk) begin
                 case (state)
                     S_IDLE: begin
-                        if (s_axis_tvalid) begin
-                            mode <= s_axis_mode;
-                            x    <= s_axis_x;
-                            y    <= s_axis_y;
-                            z    <= z_in;
-                        end
+                        // loaded every idle clock (the outputs are not valid then), so that
+                        // s_axis_tvalid drives only the state register (timing)
+                        mode     <= s_axis_mode;
+                        x        <= s_axis_x;
+                        y        <= s_axis_y;
+                        z        <= z_in;
+                        flip_rot <= (z_in > Z_90) && (z_in < Z_270);
                     end
                     S_PRE: begin
                         it <= {IW{1'b0}};
@@ -273,6 +279,12 @@ module cordic #(
                             y <= -y;
                         end
                         z <= z_pre;
+                    end
+                    S_SHIFT: begin
+                        xs   <= x >>> it;
+                        ys   <= y >>> it;
+                        atan <= rom[it*ZW +: ZW];
+                        d    <= mode ? y[W-1] : ~z[ZW-1];
                     end
                     S_ROT: begin
                         it <= it + 1'b1;

@@ -16,13 +16,15 @@
 //   M lies in [2^33, 2^34) (because 2^(CW-1) < CPR <= 2^CW), so it is a 34-bit constant; it
 //   is computed below with (34 + SH)-bit localparams (no 32-bit intermediate anywhere).
 //
-// Pipeline: 2 stages, full throughput (one count per clock).
-//   stage 1 registers the product count * M, stage 2 adds 2^(SH-1), shifts and registers theta.
-//   A count accepted at rising edge t is on m_axis_angle (m_axis_tvalid high) from edge t + 1
-//   and can be taken at edge t + 2 at the earliest: latency 2 clocks.
-//   Backpressure: a stage advances when it is empty or the stage after it advances, so
-//   s_axis_tready = !v1 || !v2 || m_axis_tready (combinational from m_axis_tready);
-//   m_axis_tvalid never depends on m_axis_tready; data is held while valid && !ready.
+// Pipeline: 4 stages, full throughput (one count per clock).
+//   stages 1-3 form the product count * M (bp_mul: 18 x 18 partial products, then one adder
+//   stage per operand's chunks, for 100 MHz on ECP5), stage 4 adds 2^(SH-1), shifts and
+//   registers theta. A count accepted at rising edge t is on m_axis_angle (m_axis_tvalid
+//   high) from edge t + 3 and can be taken at edge t + 4 at the earliest: latency 4 clocks.
+//   Backpressure: the stages advance together, when the last is empty or taken, so
+//   s_axis_tready = !v4 || m_axis_tready (combinational from m_axis_tready); with
+//   m_axis_tready low the pipeline holds 4 counts. m_axis_tvalid never depends on
+//   m_axis_tready; data is held while valid && !ready.
 //
 // Parameters
 //   CPR  counts per revolution (2 .. 2^31 - 1)
@@ -71,46 +73,43 @@ module count_to_angle #(
 
     localparam [PW-1:0] HALF = {{(PW-1){1'b0}}, 1'b1} << (SH - 1);
 
-    reg          v1;
-    reg [PW-1:0] prod;
-    reg [TW-1:0] user1;
-    reg          v2;
-    reg [31:0]   angle;
-    reg [TW-1:0] user2;
+    localparam integer LAT = 4;
 
-    wire adv2 = !v2 || m_axis_tready;
-    wire adv1 = !v1 || adv2;
+    reg  [LAT:1]       v;               // stage k holds a count
+    reg  [TW*LAT-1:0]  user;            // its tuser, stage k at [TW*(k-1) +: TW]
+    reg  [31:0]        angle;
+    wire [CW+35:0]     prod_s;          // (CW + 1) x 35 signed product of non-negatives
 
-    wire [PW-1:0] count_w  = {{MW{1'b0}}, s_axis_count};
-    wire [PW-1:0] m_w      = {{CW{1'b0}}, M};
+    wire en = !v[LAT] || m_axis_tready;
+
+    bp_mul #(.AW(CW + 1), .BW(MW + 1)) u_mul (
+        .clk(clk), .ce(en), .a({1'b0, s_axis_count}), .b({1'b0, M}), .p(prod_s)
+    );
+
+    wire [PW-1:0] prod     = prod_s[PW-1:0];
     wire [PW-1:0] rounded  = prod + HALF;
     wire [31:0]   theta    = rounded[SH+31:SH];
-    // The fraction bits dropped by the rounding shift, and bit 32 (always 0, see header).
-    wire          unused_rounded = &{1'b0, rounded[SH-1:0], rounded[PW-1]};
+    // The fraction bits dropped by the rounding shift, bit 32 (always 0, see header), and
+    // the product's top bits (zero: count M < 2^PW).
+    wire          unused_rounded = &{1'b0, rounded[SH-1:0], rounded[PW-1], prod_s[CW+35:PW]};
 
-    assign s_axis_tready = adv1;
-    assign m_axis_tvalid = v2;
+    assign s_axis_tready = en;
+    assign m_axis_tvalid = v[LAT];
     assign m_axis_angle  = angle;
-    assign m_axis_tuser  = user2;
+    assign m_axis_tuser  = user[TW*(LAT-1) +: TW];
 
     always @(posedge clk) begin
         if (rst) begin
-            v1 <= 1'b0;
-            v2 <= 1'b0;
-        end else begin
-            if (adv1) v1 <= s_axis_tvalid;
-            if (adv2) v2 <= v1;
+            v <= {LAT{1'b0}};
+        end else if (en) begin
+            v <= {v[LAT-1:1], s_axis_tvalid};
         end
     end
 
     always @(posedge clk) begin
-        if (adv1 && s_axis_tvalid) begin
-            prod  <= count_w * m_w;
-            user1 <= s_axis_tuser;
-        end
-        if (adv2 && v1) begin
-            angle <= theta;
-            user2 <= user1;
+        if (en) begin
+            user  <= {user[TW*(LAT-1)-1:0], s_axis_tuser};
+            if (v[LAT-1]) angle <= theta;
         end
     end
 

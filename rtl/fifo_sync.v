@@ -7,7 +7,8 @@
 // clock (full throughput, level unchanged). clear (1-clock pulse) empties the FIFO and wins
 // over a push or pop in the same clock (that word is dropped). Storage is not reset.
 //
-// Latency 1 clock: a word pushed at rising edge n is on m_axis (tvalid, tdata) right after
+// level, s_axis_tready and m_axis_tvalid are registers (the same values as computed from
+// the pointers). Latency 1 clock: a word pushed at rising edge n is on m_axis (tvalid, tdata) right after
 // edge n and can be popped at edge n+1. Throughput: one push and one pop per clock.
 // Storage: DEPTH x W memory with an asynchronous read (LUT RAM / registers).
 // Ports: clk, rst (synchronous, active high), clear
@@ -34,14 +35,21 @@ module fifo_sync #(
     reg [W-1:0] mem [0:DEPTH-1];
     reg [AW:0]  wr_ptr;
     reg [AW:0]  rd_ptr;
+    // level, not-full and not-empty as registers, set from the next pointers, so that both
+    // handshakes leave the FIFO straight from flip-flops (no carry chain in their paths)
+    reg [AW:0]  level_r;
+    reg         ready_r;
+    reg         valid_r;
 
-    assign level         = wr_ptr - rd_ptr;
-    assign s_axis_tready = !level[AW];     // level <= DEPTH = 2^AW: full iff its top bit
-    assign m_axis_tvalid = (level != {(AW + 1){1'b0}});
+    assign level         = level_r;
+    assign s_axis_tready = ready_r;
+    assign m_axis_tvalid = valid_r;
     assign m_axis_tdata  = mem[rd_ptr[AW-1:0]];
 
     wire push = s_axis_tvalid && s_axis_tready;
     wire pop  = m_axis_tvalid && m_axis_tready;
+    wire [AW:0] level_next = (rst || clear) ? {(AW + 1){1'b0}}
+                           : level_r + {{AW{1'b0}}, push} - {{AW{1'b0}}, pop};
 
     always @(posedge clk) begin
         if (push) mem[wr_ptr[AW-1:0]] <= s_axis_tdata;
@@ -55,6 +63,9 @@ module fifo_sync #(
             if (push) wr_ptr <= wr_ptr + 1'b1;
             if (pop)  rd_ptr <= rd_ptr + 1'b1;
         end
+        level_r <= level_next;
+        ready_r <= !level_next[AW];          // level <= DEPTH = 2^AW: full iff its top bit
+        valid_r <= level_next != {(AW + 1){1'b0}};
     end
 endmodule
 `default_nettype wire

@@ -3,7 +3,8 @@
 //
 // Decodes the addresses of rtl/nsfpga_regmap.vh (generated from host/nsfpga/regmap.py) on the
 // register bus driven by reg_bridge: a write takes effect at the clock of reg_wr; a read
-// returns reg_rdata the clock after reg_rd. reg_writable tells the bridge, combinationally
+// returns reg_rdata the clock after reg_rd (registered in 16-address groups, then an 8-way
+// multiplexer). reg_writable tells the bridge, combinationally
 // from reg_addr, whether a write to that address is allowed.
 //
 // Holds the seek configuration, turns CTRL writes into one-clock pulses, shows the head
@@ -55,7 +56,7 @@ module nsfpga_regs #(
     input  wire            reg_wr,
     input  wire [31:0]     reg_wdata,
     input  wire            reg_rd,
-    output reg  [31:0]     reg_rdata,
+    output reg  [31:0]     reg_rdata,      // combinational from the read registers
     output wire            reg_writable,
     // configuration
     output reg  [PW:0]     cfg_npos,
@@ -187,11 +188,6 @@ module nsfpga_regs #(
         end
     endgenerate
     wire [32*32-1:0] stat_words = {st_units, st_y2, st_x2, st_sum_s};
-    wire [7:0]       stat_offset = reg_addr - REG_STAT_SUM_S_0;
-    wire [4:0]       stat_index  = stat_offset[4:0];  // in range where it is used
-    /* verilator lint_off UNUSEDSIGNAL */
-    wire             stat_unused = &{1'b0, stat_offset[7:5]};
-    /* verilator lint_on UNUSEDSIGNAL */
 
     // BP_WEIGHT carries the address in [31:24] and the value in [23:0]; BP_B2_1 the bits above 32.
     generate
@@ -301,85 +297,115 @@ module nsfpga_regs #(
         status[BIT_STATUS_BP_SAT]        = bp_sat;
     end
 
+    // Read path, two stages so that no clock holds the whole 128-way multiplexer:
+    //   words: every register's read value at its address (0 where there is none);
+    //   edge after reg_rd: rd_grp[g] = the word at {g, reg_addr[3:0]} for each group g of 16
+    //   addresses, and rd_sel = reg_addr[6:4] (rd_zero for addresses >= NREGS);
+    //   reg_rdata = rd_grp[rd_sel] (an 8-way multiplexer after the registers), so reg_rdata
+    //   is valid the clock after reg_rd as before and holds until the next reg_rd.
+    localparam integer NGRP  = REGMAP_NREGS / 16;
+    localparam integer STAT0 = {24'd0, REG_STAT_SUM_S_0};
+    localparam integer NSTAT = {24'd0, REG_STAT_S4_2} - STAT0 + 1;
+    generate
+        if (REGMAP_NREGS != 128) begin : g_bad_nregs
+            nsfpga_regs_read_path_needs_128_registers u_bad ();   // rd_sel = reg_addr[6:4]
+        end
+    endgenerate
+    reg [32*REGMAP_NREGS-1:0] words;
+    integer si;
+    always @* begin
+        words = {(32 * REGMAP_NREGS){1'b0}};
+        words[32 * REG_ID +: 32] = REGMAP_ID_MAGIC;
+        words[32 * REG_VERSION +: 32] = REGMAP_VERSION;
+        words[32 * REG_CLK_HZ +: 32] = CLK_HZ;
+        words[32 * REG_CPR +: 32] = CPR;
+        words[32 * REG_CAPS +: 32] = CAPS;
+        words[32 * REG_CAPS2 +: 32] = CAPS2;
+        words[32 * REG_ADC_FS_UV +: 32] = ADC_FS_UV;
+        words[32 * REG_SCRATCH +: 32] = scratch;
+        words[32 * REG_STATUS +: 32] = status;
+        words[32 * REG_POS_INDEX +: 32] = {16'd0, pos_index};
+        words[32 * REG_ENC_COUNT +: 32] = {{(32 - CW){1'b0}}, enc_count};
+        words[32 * REG_ENC_ILLEGAL +: 32] = {16'd0, enc_illegal_count};
+        words[32 * REG_ADC_LAST +: 32] = {{(32 - DW){adc_last[DW-1]}}, adc_last};
+        words[32 * REG_ENC_INDEX_ERR +: 32] = {16'd0, enc_index_err_count};
+        words[32 * REG_ADC_OVERRUNS +: 32] = {16'd0, adc_overruns};
+        words[32 * REG_NPOS +: 32] = {{(31 - PW){1'b0}}, cfg_npos};
+        words[32 * REG_STEP_INT +: 32] = {{(32 - CW){1'b0}}, cfg_step_int};
+        words[32 * REG_STEP_FRAC +: 32] = cfg_step_frac;
+        words[32 * REG_SETTLE_CLKS +: 32] = cfg_settle;
+        words[32 * REG_WINDOW_N +: 32] = {{(32 - NW){1'b0}}, cfg_window};
+        words[32 * REG_STEP_HALF +: 32] = {16'd0, cfg_step_half};
+        words[32 * REG_STABLE_CLKS +: 32] = {16'd0, cfg_stable};
+        words[32 * REG_INDEX_TIMEOUT +: 32] = cfg_timeout;
+        words[32 * REG_ENC_FILTER +: 32] = {{(32 - FW){1'b0}}, cfg_enc_filter};
+        words[32 * REG_ENC_HOME_VALUE +: 32] = {{(32 - CW){1'b0}}, cfg_home_value};
+        words[32 * REG_ADC_LIMIT +: 32] = {{(32 - DW){1'b0}}, cfg_adc_limit};
+        words[32 * REG_REC_LEVEL +: 32] = {{(32 - LW){1'b0}}, rec_level};
+        words[32 * REG_REC_0 +: 32] = rec_valid ? {rec_index, rec_flags} : 32'd0;
+        words[32 * REG_REC_1 +: 32] = {{(32 - CW){1'b0}}, rec_count};
+        words[32 * REG_REC_2 +: 32] = {{(32 - CW){1'b0}}, rec_spread};
+        words[32 * REG_REC_3 +: 32] = {{(32 - NW){1'b0}}, rec_n};
+        words[32 * REG_REC_4 +: 32] = rec_sum[31:0];
+        words[32 * REG_REC_5 +: 32] = rec_sum[63:32];
+        words[32 * REG_REC_6 +: 32] = rec_sumsq[31:0];
+        words[32 * REG_REC_7 +: 32] = rec_sumsq[63:32];
+        words[32 * REG_REC_8 +: 32] = rec_sumsq[95:64];
+        words[32 * REG_REC_9 +: 32] = {{(32 - DW){rec_min[DW-1]}}, rec_min};
+        words[32 * REG_REC_10 +: 32] = {{(32 - DW){rec_max[DW-1]}}, rec_max};
+        words[32 * REG_REC_11 +: 32] = {{(32 - NW){1'b0}}, rec_sat};
+        words[32 * REG_REC_12 +: 32] = {{(32 - NW){1'b0}}, rec_oor};
+        words[32 * REG_REC_13 +: 32] = rec_tstamp[31:0];
+        words[32 * REG_REC_14 +: 32] = rec_tstamp[63:32];
+        words[32 * REG_REC_15 +: 32] = rec_res[31:0];
+        words[32 * REG_REC_16 +: 32] = rec_res[63:32];
+        words[32 * REG_BP_CAPS +: 32] = BP_CAPS;
+        words[32 * REG_BP_CAPS2 +: 32] = BP_CAPS2;
+        words[32 * REG_BP_CAPS3 +: 32] = BP_CAPS3;
+        words[32 * REG_BP_HIDDEN +: 32] = {{(32 - BP_NHW){1'b0}}, cfg_bp_hidden};
+        words[32 * REG_BP_SHIFT +: 32] = {18'd0, cfg_bp_sh2, 2'd0, cfg_bp_sh1};
+        words[32 * REG_BP_B2_0 +: 32] = bp_b2_64[31:0];
+        words[32 * REG_BP_B2_1 +: 32] = bp_b2_64[63:32];
+        words[32 * REG_BP_GRID +: 32] = {27'd0, cfg_bp_grid};
+        words[32 * REG_BP_OUT_0 +: 32] = bp_out64[31:0];
+        words[32 * REG_BP_OUT_1 +: 32] = bp_out64[63:32];
+        words[32 * REG_BP_PEAK_ANGLE +: 32] = bp_peak_angle;
+        words[32 * REG_BP_PEAK_0 +: 32] = bp_peak64[31:0];
+        words[32 * REG_BP_PEAK_1 +: 32] = bp_peak64[63:32];
+        words[32 * REG_ACC_X0 +: 32] = x96[31:0];
+        words[32 * REG_ACC_X1 +: 32] = x96[63:32];
+        words[32 * REG_ACC_X2 +: 32] = x96[95:64];
+        words[32 * REG_ACC_Y0 +: 32] = y96[31:0];
+        words[32 * REG_ACC_Y1 +: 32] = y96[63:32];
+        words[32 * REG_ACC_Y2 +: 32] = y96[95:64];
+        words[32 * REG_ACC_N +: 32] = {{(31 - PW){1'b0}}, acc_n};
+        words[32 * REG_HEADING +: 32] = acc_heading;
+        words[32 * REG_MAG0 +: 32] = m96[31:0];
+        words[32 * REG_MAG1 +: 32] = m96[63:32];
+        words[32 * REG_MAG2 +: 32] = m96[95:64];
+        for (si = 0; si < NSTAT; si = si + 1)
+            words[32 * (STAT0 + si) +: 32] = stat_words[32 * si +: 32];
+    end
+
+    reg [32*NGRP-1:0] rd_grp;
+    reg [2:0]         rd_sel;
+    reg               rd_zero;
+    integer gi;
     always @(posedge clk) begin
         if (rst) begin
-            reg_rdata <= 32'd0;
+            rd_zero <= 1'b1;
         end else if (reg_rd) begin
-            case (reg_addr)
-                REG_ID:            reg_rdata <= REGMAP_ID_MAGIC;
-                REG_VERSION:       reg_rdata <= REGMAP_VERSION;
-                REG_CLK_HZ:        reg_rdata <= CLK_HZ;
-                REG_CPR:           reg_rdata <= CPR;
-                REG_CAPS:          reg_rdata <= CAPS;
-                REG_CAPS2:         reg_rdata <= CAPS2;
-                REG_ADC_FS_UV:     reg_rdata <= ADC_FS_UV;
-                REG_SCRATCH:       reg_rdata <= scratch;
-                REG_STATUS:        reg_rdata <= status;
-                REG_POS_INDEX:     reg_rdata <= {16'd0, pos_index};
-                REG_ENC_COUNT:     reg_rdata <= {{(32 - CW){1'b0}}, enc_count};
-                REG_ENC_ILLEGAL:   reg_rdata <= {16'd0, enc_illegal_count};
-                REG_ADC_LAST:      reg_rdata <= {{(32 - DW){adc_last[DW-1]}}, adc_last};
-                REG_ENC_INDEX_ERR: reg_rdata <= {16'd0, enc_index_err_count};
-                REG_ADC_OVERRUNS:  reg_rdata <= {16'd0, adc_overruns};
-                REG_NPOS:          reg_rdata <= {{(31 - PW){1'b0}}, cfg_npos};
-                REG_STEP_INT:      reg_rdata <= {{(32 - CW){1'b0}}, cfg_step_int};
-                REG_STEP_FRAC:     reg_rdata <= cfg_step_frac;
-                REG_SETTLE_CLKS:   reg_rdata <= cfg_settle;
-                REG_WINDOW_N:      reg_rdata <= {{(32 - NW){1'b0}}, cfg_window};
-                REG_STEP_HALF:     reg_rdata <= {16'd0, cfg_step_half};
-                REG_STABLE_CLKS:   reg_rdata <= {16'd0, cfg_stable};
-                REG_INDEX_TIMEOUT: reg_rdata <= cfg_timeout;
-                REG_ENC_FILTER:    reg_rdata <= {{(32 - FW){1'b0}}, cfg_enc_filter};
-                REG_ENC_HOME_VALUE: reg_rdata <= {{(32 - CW){1'b0}}, cfg_home_value};
-                REG_ADC_LIMIT:     reg_rdata <= {{(32 - DW){1'b0}}, cfg_adc_limit};
-                REG_REC_LEVEL:     reg_rdata <= {{(32 - LW){1'b0}}, rec_level};
-                REG_REC_0:         reg_rdata <= rec_valid ? {rec_index, rec_flags} : 32'd0;
-                REG_REC_1:         reg_rdata <= {{(32 - CW){1'b0}}, rec_count};
-                REG_REC_2:         reg_rdata <= {{(32 - CW){1'b0}}, rec_spread};
-                REG_REC_3:         reg_rdata <= {{(32 - NW){1'b0}}, rec_n};
-                REG_REC_4:         reg_rdata <= rec_sum[31:0];
-                REG_REC_5:         reg_rdata <= rec_sum[63:32];
-                REG_REC_6:         reg_rdata <= rec_sumsq[31:0];
-                REG_REC_7:         reg_rdata <= rec_sumsq[63:32];
-                REG_REC_8:         reg_rdata <= rec_sumsq[95:64];
-                REG_REC_9:         reg_rdata <= {{(32 - DW){rec_min[DW-1]}}, rec_min};
-                REG_REC_10:        reg_rdata <= {{(32 - DW){rec_max[DW-1]}}, rec_max};
-                REG_REC_11:        reg_rdata <= {{(32 - NW){1'b0}}, rec_sat};
-                REG_REC_12:        reg_rdata <= {{(32 - NW){1'b0}}, rec_oor};
-                REG_REC_13:        reg_rdata <= rec_tstamp[31:0];
-                REG_REC_14:        reg_rdata <= rec_tstamp[63:32];
-                REG_REC_15:        reg_rdata <= rec_res[31:0];
-                REG_REC_16:        reg_rdata <= rec_res[63:32];
-                REG_BP_CAPS:       reg_rdata <= BP_CAPS;
-                REG_BP_CAPS2:      reg_rdata <= BP_CAPS2;
-                REG_BP_CAPS3:      reg_rdata <= BP_CAPS3;
-                REG_BP_HIDDEN:     reg_rdata <= {{(32 - BP_NHW){1'b0}}, cfg_bp_hidden};
-                REG_BP_SHIFT:      reg_rdata <= {18'd0, cfg_bp_sh2, 2'd0, cfg_bp_sh1};
-                REG_BP_B2_0:       reg_rdata <= bp_b2_64[31:0];
-                REG_BP_B2_1:       reg_rdata <= bp_b2_64[63:32];
-                REG_BP_GRID:       reg_rdata <= {27'd0, cfg_bp_grid};
-                REG_BP_OUT_0:      reg_rdata <= bp_out64[31:0];
-                REG_BP_OUT_1:      reg_rdata <= bp_out64[63:32];
-                REG_BP_PEAK_ANGLE: reg_rdata <= bp_peak_angle;
-                REG_BP_PEAK_0:     reg_rdata <= bp_peak64[31:0];
-                REG_BP_PEAK_1:     reg_rdata <= bp_peak64[63:32];
-                REG_ACC_X0:        reg_rdata <= x96[31:0];
-                REG_ACC_X1:        reg_rdata <= x96[63:32];
-                REG_ACC_X2:        reg_rdata <= x96[95:64];
-                REG_ACC_Y0:        reg_rdata <= y96[31:0];
-                REG_ACC_Y1:        reg_rdata <= y96[63:32];
-                REG_ACC_Y2:        reg_rdata <= y96[95:64];
-                REG_ACC_N:         reg_rdata <= {{(31 - PW){1'b0}}, acc_n};
-                REG_HEADING:       reg_rdata <= acc_heading;
-                REG_MAG0:          reg_rdata <= m96[31:0];
-                REG_MAG1:          reg_rdata <= m96[63:32];
-                REG_MAG2:          reg_rdata <= m96[95:64];
-                default:           reg_rdata <= (reg_addr >= REG_STAT_SUM_S_0 &&
-                                                 reg_addr <= REG_STAT_S4_2)
-                                                ? stat_words[32 * stat_index +: 32] : 32'd0;
-            endcase
+            rd_zero <= reg_addr[7];                  // >= REGMAP_NREGS = 128
         end
     end
+    always @(posedge clk) begin
+        if (reg_rd) begin
+            for (gi = 0; gi < NGRP; gi = gi + 1)
+                rd_grp[32 * gi +: 32] <= words[32 * (16 * gi + {28'd0, reg_addr[3:0]}) +: 32];
+            rd_sel <= reg_addr[6:4];
+        end
+    end
+    always @* reg_rdata = rd_zero ? 32'd0 : rd_grp[32 * rd_sel +: 32];
 
 endmodule
 `default_nettype wire

@@ -121,6 +121,16 @@ module quad_decoder #(
     wire do_home  = is_idx & armed & ~home;
     wire do_check = is_idx & homed & ~home;
 
+    // count_inc / count_dec: count + 1 and count - 1 mod CPR, kept in registers next to
+    // count (from count_next), so that count_next and the index check are a multiplexer and
+    // a compare, with no carry chain in the clock (timing).
+    reg [CW-1:0] count_inc, count_dec;
+    function [CW-1:0] inc_mod(input [CW-1:0] c);
+        inc_mod = (c == CMAX) ? {CW{1'b0}} : c + 1'b1;
+    endfunction
+    function [CW-1:0] dec_mod(input [CW-1:0] c);
+        dec_mod = (c == {CW{1'b0}}) ? CMAX : c - 1'b1;
+    endfunction
     reg [CW-1:0] count_next;
     always @(*) begin
         if (load)
@@ -128,14 +138,36 @@ module quad_decoder #(
         else if (do_home)
             count_next = home_value;
         else if (is_fwd)
-            count_next = (count == CMAX) ? {CW{1'b0}} : count + 1'b1;
+            count_next = count_inc;
         else if (is_bwd)
-            count_next = (count == {CW{1'b0}}) ? CMAX : count - 1'b1;
+            count_next = count_dec;
         else
             count_next = count;
     end
+    always @(posedge clk) begin
+        if (rst) begin
+            count_inc <= (CMAX == {CW{1'b0}}) ? {CW{1'b0}} : {{(CW-1){1'b0}}, 1'b1};
+            count_dec <= CMAX;
+        end else begin
+            // inc/dec of count_next, each candidate's in parallel (inc(dec(c)) = c, ...)
+            count_inc <= load    ? inc_mod(load_value) :
+                         do_home ? inc_mod(home_value) :
+                         is_fwd  ? inc_mod(count_inc)  :
+                         is_bwd  ? count : count_inc;
+            count_dec <= load    ? dec_mod(load_value) :
+                         do_home ? dec_mod(home_value) :
+                         is_fwd  ? count :
+                         is_bwd  ? dec_mod(count_dec)  : count_dec;
+        end
+    end
 
-    wire is_err = do_check & (count_next != home_value);
+    // count_next != home_value, with the compares done on each candidate in parallel (the
+    // control signals only select among their results: timing)
+    wire eq_next = load    ? (load_value == home_value) :
+                   do_home ? 1'b1 :
+                   is_fwd  ? (count_inc == home_value) :
+                   is_bwd  ? (count_dec == home_value) : (count == home_value);
+    wire is_err = do_check & !eq_next;
 
     always @(posedge clk) begin
         phase_prev <= phase_now;

@@ -36,11 +36,11 @@
 //          and sets overflow (sticky until clear or rst).
 //   busy   high while a record or a vectoring is in flight or a finish is pending.
 //
-// Timing (T = ITER + 3, one CORDIC operation)
+// Timing (T = 2 ITER + 3, one operation of the iterative CORDIC, rtl/cordic.v)
 //   A record accepted at edge E0 enters the CORDIC at E0 (op 0); op j enters at E0 + j T and
-//   its result is accumulated at E0 + j T + ITER + 2. X, Y update at E0 + ITER + 2; the last
-//   sums (C4, S4), n and SUMS at E0 + 6 T - 1; s_axis_tready is high again the clock after:
-//   one record per 6 T = 6 (ITER + 3) clocks (258 for ITER = 40). After finish is sampled
+//   its result is accumulated at E0 + j T + 2 ITER + 2. X, Y update at E0 + 2 ITER + 2; the
+//   last sums (C4, S4), n and SUMS at E0 + 6 T - 1; s_axis_tready is high again the clock
+//   after: one record per 6 T = 6 (2 ITER + 3) clocks (498 for ITER = 40). After finish is sampled
 //   with nothing in flight, heading, magnitude and heading_valid are registered T edges later.
 //
 // Number formats (docs/fixed-point.md), no overflow for 2^PW records at full scale:

@@ -92,7 +92,6 @@ module sequencer #(
     localparam integer  HALF_I = (CPR + 1) / 2;    // d >= CPR/2  <=>  d >= ceil(CPR/2)
     localparam [CW+1:0] CPR_X  = CPR_I[CW+1:0];
     localparam [CW+1:0] CPR_X2 = CPR2_I[CW+1:0];
-    localparam [CW:0]   HALF   = HALF_I[CW:0];
 
     reg [2:0]    state;
     wire [2:0]   pos_ev = {pos_events, enc_illegal};
@@ -102,9 +101,10 @@ module sequencer #(
     reg [31:0]   step_frac_l;
     reg [PW:0]   npos_l;
     reg [15:0]   step_timer;
-    reg [16:0]   quiet;          // consecutive edges with enc_moved low, saturating
+    reg [16:0]   quiet1;         // min(quiet + 1, 2^17 - 1), quiet = consecutive edges with
+                                 // enc_moved low before this one (saturating)
     reg [31:0]   settle_cnt;
-    reg [31:0]   move_cnt;       // edges of this position's move before the current one
+    reg [31:0]   move_cnt;       // edges of this position's move, the current one included
     reg          acq_first;      // the edge right after integ_start
 
     assign dir         = 1'b1;
@@ -113,34 +113,69 @@ module sequencer #(
     assign target      = t_int;
     assign in_position = (state == S_SETTLE) || (state == S_ACQ);
 
-    // Arrival: d = (target - enc_count) mod CPR is 0 or >= CPR/2.
-    wire [CW:0] diff    = {1'b0, t_int} - {1'b0, enc_count};
-    wire [CW:0] d_mod   = diff[CW] ? diff + CPR_X[CW:0] : diff;
-    wire        arrived = (d_mod == {(CW+1){1'b0}}) || (d_mod >= HALF);
+    // Arrival: d = (target - enc_count) mod CPR is 0 or >= CPR/2 (d >= HALF = ceil(CPR/2)),
+    // i.e. enc_count lies in the circular interval [t, t + WA] mod CPR, WA = CPR - HALF.
+    // Its end t_hi = (t + WA) mod CPR and whether it wraps (t + WA >= CPR <=> t >= HALF) are
+    // registers set with t_int, so the test is two compares of enc_count, no subtraction:
+    //   no wrap: t <= c <= t_hi;  wrap: c >= t or c <= t_hi.
+    localparam integer  WA_I = CPR - HALF_I;
+    localparam [CW-1:0] WA   = WA_I[CW-1:0];
+    localparam [CW-1:0] HALF_C = HALF_I[CW-1:0];
+    reg  [CW-1:0] t_hi;
+    reg           t_wrap;
+    wire          c_ge_t  = enc_count >= t_int;
+    wire          c_le_hi = enc_count <= t_hi;
+    wire          arrived = t_wrap ? (c_ge_t || c_le_hi) : (c_ge_t && c_le_hi);
+    // (t_hi, t_wrap) of a target t: t - HALF when t >= HALF (wraps), else t + WA
+    wire          start_wrap = enc_count >= HALF_C;
+    wire [CW-1:0] start_hi   = start_wrap ? enc_count - HALF_C : enc_count + WA;
+    reg  [CW-1:0] nxt_hi;
+    reg           nxt_wrap;
 
     wire [15:0] half    = (cfg_step_half == 16'd0) ? 16'd1 : cfg_step_half;
 
     // Stability: quiet_now = consecutive edges, this one included, with enc_moved low.
-    wire [16:0] quiet_now = enc_moved ? 17'd0
-                          : (quiet == 17'h1FFFF ? quiet : quiet + 1'b1);
-    wire        stable_ok = (quiet_now >= {1'b0, cfg_stable});
+    // quiet1 is kept one ahead in a register, so neither needs an increment in the clock.
+    wire [16:0] quiet_now = enc_moved ? 17'd0 : quiet1;
+    wire        stable_ok = enc_moved ? (cfg_stable == 16'd0) : (quiet1 >= {1'b0, cfg_stable});
 
-    wire        time_up   = (cfg_timeout != 32'd0) && (move_cnt + 1'b1 >= cfg_timeout);
+    wire        time_up   = (cfg_timeout != 32'd0) && (move_cnt >= cfg_timeout);
 
-    // Next target: T + step mod CPR . 2^32 (t_int < CPR, step_int < 2^CW < 2 CPR).
-    wire [32:0]   frac_sum = {1'b0, t_frac} + {1'b0, step_frac_l};
-    wire [CW+1:0] int_sum  = {2'b00, t_int} + {2'b00, step_int_l} + {{(CW+1){1'b0}}, frac_sum[32]};
+    // Next target: T + step mod CPR . 2^32 (t_int < CPR, step_int < 2^CW < 2 CPR), computed
+    // continuously in three register stages (one add or compare-subtract each, for timing):
+    // T and the step change only at start and at the advance, and the next advance is at
+    // least 5 clocks later (MOVE, STABLE, SETTLE, ACQ twice), so nxt_int / nxt_frac (and
+    // nxt_hi / nxt_wrap, one stage later) are then exact.
+    reg  [32:0]   frac_sum;
+    reg  [CW+1:0] int_part;
+    reg  [CW+1:0] int_sum;
+    reg  [31:0]   frac_1;
+    reg  [CW-1:0] nxt_int;
+    reg  [31:0]   nxt_frac;
     /* verilator lint_off UNUSEDSIGNAL */
     wire [CW+1:0] int_mod  = (int_sum >= CPR_X2) ? int_sum - CPR_X2
                            : (int_sum >= CPR_X)  ? int_sum - CPR_X : int_sum;
     /* verilator lint_on UNUSEDSIGNAL */
+    always @(posedge clk) begin
+        frac_sum <= {1'b0, t_frac} + {1'b0, step_frac_l};
+        int_part <= {2'b00, t_int} + {2'b00, step_int_l};
+        int_sum  <= int_part + {{(CW+1){1'b0}}, frac_sum[32]};
+        frac_1   <= frac_sum[31:0];
+        nxt_int  <= int_mod[CW-1:0];
+        nxt_frac <= frac_1;
+        nxt_wrap <= nxt_int >= HALF_C;
+        nxt_hi   <= (nxt_int >= HALF_C) ? nxt_int - HALF_C : nxt_int + WA;
+    end
 
     wire [16:0] idx_next = {1'b0, pos_index} + 1'b1;
-    wire        last_pos = (idx_next >= {{(16-PW){1'b0}}, npos_l});
+    // registered: pos_index and npos_l change only at start / the advance, >= 5 clocks before
+    // the next advance reads it
+    reg         last_pos;
+    always @(posedge clk) last_pos <= (idx_next >= {{(16-PW){1'b0}}, npos_l});
 
     always @(posedge clk) begin
         if (rst) begin
-            quiet       <= 17'd0;
+            quiet1      <= 17'd1;
             state       <= S_IDLE;
             step        <= 1'b0;
             integ_start <= 1'b0;
@@ -153,16 +188,18 @@ module sequencer #(
             acc_clear   <= 1'b0;
             acc_finish  <= 1'b0;
             t_int       <= {CW{1'b0}};
+            t_hi        <= WA;
+            t_wrap      <= 1'b0;
             t_frac      <= 32'd0;
             step_int_l  <= {CW{1'b0}};
             step_frac_l <= 32'd0;
             npos_l      <= {(PW+1){1'b0}};
             step_timer  <= 16'd0;
             settle_cnt  <= 32'd0;
-            move_cnt    <= 32'd0;
+            move_cnt    <= 32'd1;
             acq_first   <= 1'b0;
         end else begin
-            quiet       <= quiet_now;
+            quiet1      <= (quiet_now == 17'h1FFFF) ? quiet_now : quiet_now + 1'b1;
             integ_start <= 1'b0;
             acc_clear   <= 1'b0;
             acc_finish  <= 1'b0;
@@ -177,13 +214,15 @@ module sequencer #(
                     aborted     <= 1'b0;
                     acc_clear   <= 1'b1;
                     t_int       <= enc_count;
+                    t_hi        <= start_hi;
+                    t_wrap      <= start_wrap;
                     t_frac      <= 32'h8000_0000;
                     step_int_l  <= cfg_step_int;
                     step_frac_l <= cfg_step_frac;
                     npos_l      <= cfg_npos;
                     pos_index   <= 16'd0;
                     pos_flags   <= {12'd0, pos_ev, 1'b0};
-                    move_cnt    <= 32'd0;
+                    move_cnt    <= 32'd1;
                     if (cfg_npos == {(PW+1){1'b0}}) begin
                         done  <= 1'b1;
                     end else begin
@@ -252,11 +291,13 @@ module sequencer #(
                                 done       <= 1'b1;
                                 acc_finish <= 1'b1;
                             end else begin
-                                t_int     <= int_mod[CW-1:0];
-                                t_frac    <= frac_sum[31:0];
+                                t_int     <= nxt_int;
+                                t_hi      <= nxt_hi;
+                                t_wrap    <= nxt_wrap;
+                                t_frac    <= nxt_frac;
                                 pos_index <= idx_next[15:0];
                                 pos_flags <= {12'd0, pos_ev, 1'b0};
-                                move_cnt  <= 32'd0;
+                                move_cnt  <= 32'd1;
                                 state     <= S_MOVE;
                             end
                         end else if (enc_moved) begin

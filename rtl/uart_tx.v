@@ -5,7 +5,8 @@
 // 8 data bits LSB first and a stop bit (1), each exactly CLKS_PER_BIT clocks, starting at
 // that edge. s_axis_tready is high when idle and in the last clock of the stop bit, so a
 // waiting next byte follows with no idle gap (one byte per 10 * CLKS_PER_BIT clocks).
-// tx is a register output (idle high, high in reset).
+// tx and s_axis_tready are register outputs (tx idle high, high in reset; s_axis_tready
+// is registered from the next state, so no combinational path reaches the sender).
 //
 // Latency: tx falls at the edge that accepts the byte. CLKS_PER_BIT >= 1.
 // Ports: clk, rst (synchronous, active high)
@@ -30,8 +31,43 @@ module uart_tx #(
     reg [3:0]    bitn;     // bit on the line: 0 start, 1..8 data, 9 stop
     reg [8:0]    shreg;    // bits still to send, LSB next, stop bit on top
 
+    reg          rdy;      // s_axis_tready, registered from the next state
+    reg          busy_n;
+    reg [CW-1:0] cnt_n;
+    reg [3:0]    bitn_n;
+    reg [8:0]    shreg_n;
+    reg          tx_n;
+
     wire bit_end = (cnt == FULL_LAST);
-    assign s_axis_tready = !busy || (bit_end && bitn == 4'd9);
+    assign s_axis_tready = rdy;
+
+    always @* begin
+        busy_n  = busy;
+        cnt_n   = cnt;
+        bitn_n  = bitn;
+        shreg_n = shreg;
+        tx_n    = tx;
+        if (s_axis_tvalid && rdy) begin
+            busy_n  = 1'b1;
+            cnt_n   = {CW{1'b0}};
+            bitn_n  = 4'd0;
+            shreg_n = {1'b1, s_axis_tdata};
+            tx_n    = 1'b0;
+        end else if (busy) begin
+            if (bit_end) begin
+                cnt_n = {CW{1'b0}};
+                if (bitn == 4'd9) begin
+                    busy_n = 1'b0;
+                end else begin
+                    bitn_n  = bitn + 1'b1;
+                    tx_n    = shreg[0];
+                    shreg_n = {1'b1, shreg[8:1]};
+                end
+            end else begin
+                cnt_n = cnt + 1'b1;
+            end
+        end
+    end
 
     always @(posedge clk) begin
         if (rst) begin
@@ -40,25 +76,14 @@ module uart_tx #(
             bitn  <= 4'd0;
             shreg <= 9'h1FF;
             tx    <= 1'b1;
-        end else if (s_axis_tvalid && s_axis_tready) begin
-            busy  <= 1'b1;
-            cnt   <= {CW{1'b0}};
-            bitn  <= 4'd0;
-            shreg <= {1'b1, s_axis_tdata};
-            tx    <= 1'b0;
-        end else if (busy) begin
-            if (bit_end) begin
-                cnt <= {CW{1'b0}};
-                if (bitn == 4'd9) begin
-                    busy <= 1'b0;
-                end else begin
-                    bitn  <= bitn + 1'b1;
-                    tx    <= shreg[0];
-                    shreg <= {1'b1, shreg[8:1]};
-                end
-            end else begin
-                cnt <= cnt + 1'b1;
-            end
+            rdy   <= 1'b1;
+        end else begin
+            busy  <= busy_n;
+            cnt   <= cnt_n;
+            bitn  <= bitn_n;
+            shreg <= shreg_n;
+            tx    <= tx_n;
+            rdy   <= !busy_n || (cnt_n == FULL_LAST && bitn_n == 4'd9);
         end
     end
 endmodule

@@ -13,8 +13,11 @@
 // acquiring are ignored (a sample stream cannot stall).
 // Timing: m_axis_tvalid rises SQ_LAT + 1 = 3 clocks after the N-th sample's clock (1 clock
 // after the start for N = 0); one sample per clock, back to back; the next start is taken
-// from the clock after the accept on. All record logic is one register stage except y^2,
-// which has a SQ_LAT = 2 stage pipeline (half-word partial products, then their sum) before
+// from the clock after the accept on. All record logic is one register stage except the
+// encoder spread (c - c_first, its wrap into d, then min/max d: three stages, the last at
+// the same edge as the last square, for 100 MHz on ECP5), the out-of-range count (|y| >
+// limit registered, counted the clock after the take) and y^2, which has a SQ_LAT = 2
+// stage pipeline (half-word partial products, then their sum) before
 // its accumulator, for timing (the whole square and its 67-bit accumulation in one clock
 // made 55 MHz on ECP5): after the last sample the block waits SQ_LAT clocks (busy, no
 // record yet) for the last square to reach m_axis_sumsq.
@@ -107,6 +110,7 @@ module window_integrator #(
     reg [NW-1:0]  centre_rem;        // remaining at sample floor(N/2): N - floor(N/2)
     reg           first;             // the next sample taken is sample 0
     reg [DW-1:0]  limit;
+    reg signed [DW+1:0] nlimit;       // -limit, latched with it
     reg [TSW-1:0] tsc;               // free-running sample counter
     reg [CW-1:0]  c_first;
     reg signed [EW-1:0] dmin, dmax;  // extremes of d; both 0 from sample 0 on
@@ -145,16 +149,22 @@ module window_integrator #(
     wire signed [SW-1:0]   y_ext   = {{NW{s_axis_tdata[DW-1]}}, s_axis_tdata};
     wire [QW-1:0]          sq_ext  = {{NW{1'b0}}, sq};          // y^2 of take2's sample
 
-    // |y| as DW-bit unsigned (|-2^(DW-1)| = 2^(DW-1) fits).
-    wire [DW-1:0] y_u = s_axis_tdata;
-    wire [DW-1:0] mag = y_u[DW-1] ? (~y_u + 1'b1) : y_u;
-    wire          oor = mag > limit;
+    // |y| > L  <=>  y > L (y >= 0) or y < -L (y < 0): two compares of y against registers,
+    // no negation of y in the clock (timing).
+    wire signed [DW+1:0] y_s = {{2{s_axis_tdata[DW-1]}}, s_axis_tdata};
+    wire signed [DW+1:0] l_s = {2'b00, limit};
+    wire          oor = s_axis_tdata[DW-1] ? (y_s < nlimit) : (y_s > l_s);
+    reg           oor1;                   // oor of the sample taken at the previous edge
 
     // d = (c - c_first) mod CPR in (-CPR/2, CPR/2]: diff > floor(CPR/2) <=> 2 diff > CPR;
     // diff <= -ceil(CPR/2) <=> 2 diff <= -CPR.
+    // Pipelined over the two clocks after a take (the last lands with S_OUT):
+    // diff_r = c - c_first at the take, d_r its wrapped value, then dmin/dmax.
+    reg  signed [EW-1:0] diff_r, d_r;
+    reg                  dv1, dv2;       // diff_r / d_r hold a sample after the first
     wire signed [EW-1:0] diff = $signed({2'b00, enc_count}) - $signed({2'b00, c_first});
-    wire signed [EW-1:0] d    = (diff > HALF_LO)  ? diff - CPR_E :
-                                (diff <= NHALF_HI) ? diff + CPR_E : diff;
+    wire signed [EW-1:0] d    = (diff_r > HALF_LO)  ? diff_r - CPR_E :
+                                (diff_r <= NHALF_HI) ? diff_r + CPR_E : diff_r;
 
     wire take = (state == S_ACQ) && s_axis_tvalid;
 
@@ -179,6 +189,19 @@ module window_integrator #(
             take1 <= take;
             take2 <= take1;
         end
+        oor1 <= oor;
+    end
+
+    always @(posedge clk) begin
+        if (rst) begin
+            dv1 <= 1'b0;
+            dv2 <= 1'b0;
+        end else begin
+            dv1 <= take && !first;
+            dv2 <= dv1;
+        end
+        diff_r <= diff;
+        d_r    <= d;
     end
 
     always @(posedge clk) begin
@@ -188,6 +211,7 @@ module window_integrator #(
             centre_rem    <= {NW{1'b0}};
             first         <= 1'b0;
             limit         <= {DW{1'b0}};
+            nlimit        <= {(DW + 2){1'b0}};
             c_first       <= {CW{1'b0}};
             dmin          <= {EW{1'b0}};
             dmax          <= {EW{1'b0}};
@@ -202,6 +226,14 @@ module window_integrator #(
             m_axis_tstamp <= {TSW{1'b0}};
             m_axis_count  <= {CW{1'b0}};
         end else begin
+            if (take1)
+                m_axis_oor <= m_axis_oor + {{(NW-1){1'b0}}, oor1};
+            if (dv2) begin
+                if (d_r < dmin)
+                    dmin <= d_r;
+                if (d_r > dmax)
+                    dmax <= d_r;
+            end
             case (state)
                 S_IDLE: if (start) begin
                     m_axis_n      <= n_samples;
@@ -216,6 +248,7 @@ module window_integrator #(
                     dmin          <= {EW{1'b0}};
                     dmax          <= {EW{1'b0}};
                     limit         <= cfg_limit;
+                    nlimit        <= -$signed({2'b00, cfg_limit});
                     remaining     <= n_samples;
                     centre_rem    <= n_samples - (n_samples >> 1);
                     first         <= 1'b1;
@@ -236,16 +269,10 @@ module window_integrator #(
                         if (s_axis_tdata > m_axis_max)
                             m_axis_max <= s_axis_tdata;
                         m_axis_sat   <= m_axis_sat + {{(NW-1){1'b0}}, s_axis_tuser};
-                        m_axis_oor   <= m_axis_oor + {{(NW-1){1'b0}}, oor};
                         first        <= 1'b0;
                         if (first) begin
                             m_axis_tstamp <= tsc;
                             c_first       <= enc_count;
-                        end else begin
-                            if (d < dmin)
-                                dmin <= d;
-                            if (d > dmax)
-                                dmax <= d;
                         end
                         if (remaining == centre_rem)
                             m_axis_count <= enc_count;

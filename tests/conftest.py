@@ -38,3 +38,12 @@ from hdl_runner import SIMULATORS  # noqa: E402
 def sim(request: pytest.FixtureRequest) -> str:
     """Each block test runs once per simulator (Icarus and Verilator)."""
     return request.param
+
+
+# Known-slow tests first, so that with pytest-xdist they start at once and overlap the rest.
+SLOW_FIRST = ("tests/system/test_monte_carlo.py", "tests/synth/test_synth.py")
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    del config
+    items.sort(key=lambda item: not item.nodeid.startswith(SLOW_FIRST))

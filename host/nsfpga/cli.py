@@ -413,13 +413,9 @@ def validate_seek_args(args: argparse.Namespace) -> None:
 
 
 def _cmd_seek(args: argparse.Namespace) -> int:
+    from nsfpga.seek import run_seek_command
+
     validate_seek_args(args)
-    try:
-        from nsfpga.seek import run_seek_command
-    except ModuleNotFoundError as exc:
-        if exc.name in ("nsfpga.seek",):
-            raise NsfpgaError("the seek command is not available (no nsfpga.seek)") from None
-        raise
     return int(run_seek_command(args))
 
 
@@ -456,9 +452,6 @@ def _cmd_load_weights(args: argparse.Namespace) -> int:
 
     w = load_weights(args.file)
     with open_device(args.port, args.baud) as dev:
-        if not (hasattr(dev, "bp_format") and hasattr(dev, "load_weights")):
-            raise NsfpgaError("this nsfpga's device layer cannot load BP weights "
-                              "(no Device.bp_format / Device.load_weights)")
         fmt = dev.bp_format()
         diff = format_differences(w.qnet.fmt, fmt)
         if diff:

@@ -173,7 +173,7 @@ async def heavy_backpressure(dut) -> None:
 @cocotb.test()
 async def latency_and_throughput(dut) -> None:
     """Always valid and ready: accepted at edge t, the result is taken at edge
-    t + max(N, 1) + 19, the next angle accepted at t + max(N, 1) + 20."""
+    t + max(N, 1) + 27, the next angle accepted at t + max(N, 1) + 28."""
     fmt, uw = params()
     rng = random.Random(55)
     await reset(dut)
@@ -186,8 +186,8 @@ async def latency_and_throughput(dut) -> None:
         nh = max(case["net"].hidden, 1)
         users = [rng.randrange(1 << uw) for _ in case["angles"]]
         accepted, out = await run_angles(dut, case["angles"], users, rng, 1.0, 1.0)
-        assert [c for c, *_ in out] == [a + nh + 19 for a in accepted]
-        assert all(b - a == nh + 20 for a, b in pairwise(accepted))
+        assert [c for c, *_ in out] == [a + nh + 27 for a in accepted]
+        assert all(b - a == nh + 28 for a, b in pairwise(accepted))
         y, sat = expected(case)
         assert [(gy, gs, gu) for _, gy, gs, gu in out] == list(zip(y, sat, users, strict=True))
     assert not hs
@@ -231,5 +231,5 @@ async def reset_mid_evaluation(dut) -> None:
 @pytest.mark.parametrize("p", PARAM_SETS, ids=lambda p: "-".join(f"{k}{v}" for k, v in p.items())
                          or "default")
 def test_bp_infer(sim: str, p: dict) -> None:
-    run_block(sim, "bp_infer", rtl_sources("bp_infer", "bp_tanh_rom"),
+    run_block(sim, "bp_infer", rtl_sources("bp_infer", "bp_mul", "bp_tanh_rom"),
               test_module="test_bp_infer", parameters=p)

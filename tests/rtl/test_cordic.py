@@ -202,15 +202,16 @@ async def mixed_modes_backpressure(dut) -> None:
 
 @cocotb.test()
 async def latency_and_throughput(dut) -> None:
-    """Always valid and ready: result ITER + 2 clocks after accept; one op per ITER + 3
-    clocks (iterative) or per clock (pipelined)."""
+    """Always valid and ready: result 2 ITER + 2 clocks after accept, one op per 2 ITER + 3
+    clocks (iterative); ITER + 2 clocks and one op per clock (pipelined)."""
     w, it, zw, pipe = params()
     rng = random.Random(24)
     await reset(dut)
     items = ops(rng, w, 12 if not pipe else 3 * it, None)
     accepted, out = await bench(dut, items, rng, 1.0, 1.0, w)
-    assert [c for c, *_ in out] == [a + it + 2 for a in accepted]
-    period = 1 if pipe else it + 3
+    lat = it + 2 if pipe else 2 * it + 2
+    assert [c for c, *_ in out] == [a + lat for a in accepted]
+    period = 1 if pipe else 2 * it + 3
     assert all(b - a == period for a, b in pairwise(accepted))
     check(items, out, w, it, zw)
 
@@ -243,7 +244,7 @@ async def ready_low_while_busy(dut) -> None:
         await drive(dut, op, w)
         await ReadOnly()
         assert int(dut.s_axis_tready.value) == 1
-        for _ in range(it + 12):
+        for _ in range(2 * it + 12):
             await FallingEdge(dut.clk)
             dut.m_axis_tready.value = 0
             await ReadOnly()

@@ -51,8 +51,13 @@ def params() -> dict[str, int | None]:
 
 
 def op_clocks(p: dict) -> int:
-    """Clocks per record: six CORDIC operations of ITER + 3 clocks."""
-    return 6 * (p["iters"] + 3)
+    """Clocks per record: six CORDIC operations of 2 ITER + 3 clocks (rtl/cordic.v)."""
+    return 6 * op_period(p)
+
+
+def op_period(p: dict) -> int:
+    """Clocks per CORDIC operation of the iterative core: 2 ITER + 3."""
+    return 2 * p["iters"] + 3
 
 
 def seek(rng: random.Random, n: int, sw: int, amp: float | None = None,
@@ -243,20 +248,19 @@ async def random_seeks(dut) -> None:
 
 @cocotb.test()
 async def timing(dut) -> None:
-    """One record per 6 (ITER + 3) clocks; X, Y ITER + 2 clocks after the take, the last
-    sums and n 6 (ITER + 3) - 1 clocks after it; heading ITER + 3 clocks after finish."""
+    """One record per 6 T clocks (T = 2 ITER + 3); X, Y T - 1 clocks after the take, the
+    last sums and n 6 T - 1 clocks after it; heading T clocks after finish."""
     p = params()
-    it = p["iters"]
     rng = random.Random(42)
     b = Bench(dut, p["sw"])
     await b.reset()
     recs = seek(rng, min(6, 1 << p["pw"]), p["sw"])
     taken = await b.send(recs, rng, p_valid=1.0)
     assert all(t2 - t1 == op_clocks(p) for t1, t2 in pairwise(taken))
-    # the last record: X, Y change in the state seen ITER + 3 steps after its take, n
-    # in the one seen 6 (ITER + 3) steps after it
+    # the last record: X, Y change in the state seen T steps after its take, n
+    # in the one seen 6 T steps after it
     x0 = b.state()["acc_x"], b.state()["acc_y"]
-    for _ in range(it + 2):
+    for _ in range(op_period(p) - 1):
         await b.step()
         assert (b.state()["acc_x"], b.state()["acc_y"]) == x0
     await b.step()
@@ -266,9 +270,9 @@ async def timing(dut) -> None:
         assert busy or b.state()["n"] == len(recs)
     assert b.cycle - taken[-1] == op_clocks(p)
     assert b.state()["busy"] == 0
-    # finish acts at the edge after its step; the heading is registered ITER + 3 edges
+    # finish acts at the edge after its step; the heading is registered T edges
     # later and seen one step after that
-    assert await b.finish() == it + 4
+    assert await b.finish() == op_period(p) + 1
     exp = acm.accumulate([a for a, _ in recs], [s for _, s in recs], **p)
     check_result(b.state(), exp)
 
@@ -309,7 +313,7 @@ async def clear_protocol(dut) -> None:
         await b.step()
     await b.step(clear=1)
     await b.wait_idle()
-    for _ in range(p["iters"] + 5):
+    for _ in range(op_period(p) + 2):
         _, busy, hv = await b.step()
         assert hv == 0 and busy == 0
     assert b.state()["n"] == 0
@@ -317,7 +321,7 @@ async def clear_protocol(dut) -> None:
     await b.send(recs, rng)
     await b.wait_idle()
     await b.step(clear=1, finish=1)
-    for _ in range(p["iters"] + 5):
+    for _ in range(op_period(p) + 2):
         ready, busy, hv = await b.step()
         assert (ready, busy, hv) == (1, 0, 0)
     st = b.state()
@@ -376,7 +380,7 @@ async def clear_mid_record(dut) -> None:
     """clear at every phase of a record's six operations (around each launch and result):
     the record is abandoned, all sums stay zero, and the next record is exact."""
     p = params()
-    t = p["iters"] + 3
+    t = op_period(p)
     rng = random.Random(50)
     b = Bench(dut, p["sw"])
     await b.reset()

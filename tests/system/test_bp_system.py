@@ -128,3 +128,35 @@ def test_seek_records_carry_residuals(instrument, tmp_path: Path) -> None:
         theta = int(angle_model.count_to_angle(rec.encoder, info.cpr))
         y, _ = bp.infer(net, theta)
         assert rec.residual == bp.residual(rec.sum_y, rec.n, int(y[0]), fmt)
+
+
+def test_seek_method_all_cli(tmp_path: Path) -> None:
+    """`nsfpga seek --method all`: the LS and BP headings, the on-chip BP sweep, the plot and
+    the weights file, which `nsfpga load-weights` then loads into a simulated instrument."""
+    import json
+    import subprocess
+    import sys
+
+    root = Path(__file__).resolve().parents[2]
+    png, wfile = tmp_path / "fit.png", tmp_path / "w.json"
+    heading = 359.996
+    proc = subprocess.run(
+        [sys.executable, "-m", "nsfpga.cli", "seek", "--json", "--quiet", "--method", "all",
+         "--save", str(tmp_path), "--sim-heading", str(heading), "--sim-seed", "21",
+         "--plot", str(png), "--weights-out", str(wfile)],
+        capture_output=True, text=True, cwd=root, timeout=600)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    out = json.loads(proc.stdout)
+    crb = math.sqrt(2 / 90) * 2.1e-3 / 3.23 * 180 / math.pi * 3600
+    for key in ("ls_heading_deg", "bp_heading_deg"):
+        assert abs(arcsec(out[key], heading)) < 4.5 * crb, key
+    assert out["bp_onchip_matches_model"] is True
+    assert abs(out["bp_onchip_minus_quantised_arcsec"]) < 0.5
+    assert abs(arcsec(out["bp_onchip_heading_deg"], out["bp_heading_deg"])) < 0.5 + abs(
+        out["bp_quantisation_arcsec"])
+    assert out["bp_onchip_amplitude_v"] == pytest.approx(out["bp_amplitude_v"], rel=1e-3)
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    load = subprocess.run([sys.executable, "-m", "nsfpga.cli", "load-weights", str(wfile),
+                           "--json"], capture_output=True, text=True, cwd=root, timeout=600)
+    assert load.returncode == 0, load.stderr[-2000:]
+    assert json.loads(load.stdout)["hidden"] == out["bp_hidden"]
