@@ -221,9 +221,9 @@ def target_report(target: str) -> dict[str, Any]:
     elif res["luts"] > avail["luts"]:
         res["fmax_mhz"] = None
         res["fits"] = False
-        res["fmax_note"] = (f"not placed: {res['luts']} LUT4 after synthesis, "
-                            f"{res['luts'] - avail['luts']} more than the {avail['luts']} "
-                            "of the device")
+        over = [f"{res[k]} {k} (+{res[k] - avail[k]} over {avail[k]})"
+                for k in avail if res[k] > avail[k]]
+        res["fmax_note"] = "not placed: after synthesis " + ", ".join(over)
     else:
         rpt = pnr(target, net)
         util = rpt["utilization"]
@@ -250,6 +250,9 @@ def report(targets: list[str], jobs: int) -> dict[str, Any]:
             rows = breakdown(hier.result()[1], TARGETS["ice40"]["kinds"], "icebreaker")
             out["ice40"]["blocks"] = rows
             out["ice40"]["largest_block"] = rows[0]["block"]
+            if not out["ice40"]["fits"]:
+                out["ice40"]["fmax_note"] += (f"; largest block {rows[0]['block']} "
+                                              f"({rows[0]['luts']} LUT4, -noflatten)")
             out["ice40"]["blocks_note"] = ("synth_ice40 -noflatten: no optimisation across "
                                            "block boundaries, so the sum exceeds the flat total")
     REPORT.parent.mkdir(parents=True, exist_ok=True)
