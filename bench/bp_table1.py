@@ -42,13 +42,15 @@ TABLE1_N = (3, 5, 8, 10, 20)
 TABLE_SEEKS = 6
 
 
-def one_seek(seed: int, save: Path) -> dict:
+def one_seek(seed: int, save: Path) -> dict | str:
+    """The seek's JSON report, or the error line of a seek that failed."""
     cmd = [sys.executable, "-m", "nsfpga.cli", "seek", "--json", "--quiet", "--method", "all",
            "--save", str(save), "--sim-seed", str(seed), "--sim-heading", repr(PSI),
            "--sim-noise-mv", repr(NOISE * 1e3), "--positions", str(N_POS)]
     proc = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, timeout=900)
     if proc.returncode != 0:
-        raise RuntimeError(f"seed {seed}: {proc.stderr.strip()[-500:]}")
+        lines = proc.stderr.strip().splitlines() or [f"exit code {proc.returncode}"]
+        return f"seed {seed}: {lines[-1][-300:]}"
     return json.loads(proc.stdout)
 
 
@@ -108,7 +110,7 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         done = 0
 
-        def run(seed: int) -> dict:
+        def run(seed: int) -> dict | str:
             nonlocal done
             rep = one_seek(seed, Path(tmp))
             done += 1
@@ -118,7 +120,14 @@ def main() -> None:
             return rep
 
         with ThreadPoolExecutor(max_workers=args.workers) as pool:
-            reports = list(pool.map(run, range(args.first_seed, args.first_seed + args.seeks)))
+            results = list(pool.map(run, range(args.first_seed, args.first_seed + args.seeks)))
+        reports = [r for r in results if isinstance(r, dict)]
+        failed = [r for r in results if isinstance(r, str)]
+        print(f"{len(reports)} seeks completed, {len(failed)} failed")
+        for line in failed:
+            print(f"  failed: {line}")
+        if len(reports) < 2:
+            sys.exit("too few completed seeks for the tables")
         table1(reports[:TABLE_SEEKS])
     spread(reports)
     print(f"\n({time.perf_counter() - t0:.0f} s)")

@@ -26,7 +26,10 @@ from sklearn.neural_network import MLPRegressor
 from nsfpga import training as T
 
 N_POS, HIDDEN, EPOCHS = 90, 5, 2000
-REL_SAME = 1e-9
+# Two final SSEs count as the same minimum within this relative difference: our objective
+# carries the tiny ridge and weight-decay penalties (nsfpga.training RIDGE, DECAY), which
+# move a minimum's data SSE by less than this.
+REL_SAME = 1e-3
 
 
 def scenario(seed: int) -> tuple[np.ndarray, np.ndarray]:

@@ -15,7 +15,7 @@ import serial
 from nsfpga import protocol, regmap
 from nsfpga.errors import DeviceError, InputError, ProtocolError
 from nsfpga.model import bp
-from nsfpga.transport import read_some, write_all
+from nsfpga.transport import discard_input, read_some, write_all
 
 A = regmap.ADDR
 
@@ -105,7 +105,7 @@ class Device:
         last_error = "no reply"
         for _ in range(self.retries):
             self._parser = protocol.ReplyParser()
-            self.link.reset_input_buffer()
+            discard_input(self.link)
             write_all(self.link, build)
             deadline = time.monotonic() + self.reply_timeout
             while time.monotonic() < deadline:

@@ -8,12 +8,17 @@ The network maps the normalised encoder angle to the normalised gyro output::
 
 Two trainers (both deterministic for a given seed, same initial weights):
 
-* ``lm``: Levenberg-Marquardt on the sum of squared errors E = sum (f(x_i) - y_n,i)^2 by
-  variable projection: the output layer (w2, b2) is linear, so for every hidden layer
-  (w1, b1) it is set to its least-squares optimum (SVD of the hidden outputs and a column
-  of ones; singular values <= RCOND s_max dropped) and LM runs on the 2N hidden weights
-  only, with Kaufman's Jacobian J = P_perp dF/d(w1, b1) (P_perp projects out the span of
-  the hidden outputs). Each epoch solves (J^T J + mu D) dp = -J^T r; a step is taken when
+* ``lm``: Levenberg-Marquardt on the sum of squared errors with two tiny penalties,
+  E = sum (f(x_i) - y_n,i)^2 + RIDGE |w2|^2 + DECAY |(w1, b1)|^2, by variable projection:
+  the output layer (w2, b2) is linear, so for every hidden layer (w1, b1) it is set to its
+  ridge least-squares optimum (SVD of the hidden outputs and a column of ones stacked on
+  sqrt(RIDGE) [I 0]; singular values <= RCOND s_max dropped) and LM runs on the 2N hidden
+  weights only, with Kaufman's Jacobian J = P_perp dF/d(w1, b1) (P_perp projects out the
+  span of the augmented hidden outputs). The penalties change a good fit's E by < 1e-6 of
+  itself but keep LM out of the flat valleys where two neurons cancel with output weights
+  of 1e4 .. 1e8 (or a neuron becomes a step, |w1| > 1e4): such networks fit the same
+  points no better, do not fit the core's weight formats, and amplify the tanh table's
+  error into arc-seconds of heading. Each epoch solves (J^T J + mu D) dp = -J^T r; a step is taken when
   it lowers E (gain ratio rho > 0), then mu *= max(1/3, 1 - (2 rho - 1)^3), else
   mu *= nu, nu *= 2 (Nielsen's rule; mu starts at MU_START). D = max diag(J^T J) I for
   the first SCALE_AFTER epochs (while the fit finds its basin), then Marquardt's scaling
@@ -53,6 +58,7 @@ DEFAULT_LR = 0.05
 DEFAULT_GOAL = 0.0
 MU_START, MU_MAX = 1e-2, 1e10
 RCOND = 1e-10
+RIDGE, DECAY = 1e-9, 1e-12
 SCALE_AFTER, SCALE_FLOOR = 100, 1e-6
 FTOL, XTOL, GTOL = 1e-10, 1e-12, 1e-14
 
@@ -140,10 +146,21 @@ def initial_network(hidden: int, seed: int, x: np.ndarray | None = None,
     w2 = rng.uniform(-0.5, 0.5, hidden)
     b2 = 0.0
     if x is not None and yn is not None:
-        a = np.hstack((np.tanh(np.outer(x, w1) + b1), np.ones((x.size, 1))))
-        c = np.linalg.lstsq(a, yn, rcond=None)[0]
-        w2, b2 = c[:-1], float(c[-1])
+        w2, b2 = output_layer(np.tanh(np.outer(x, w1) + b1), yn)
     return Network(w1, b1, w2, b2)
+
+
+def output_layer(h: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, float]:
+    """(w2, b2) minimising |h w2 + b2 - y|^2 + RIDGE |w2|^2 for hidden outputs h (m x N).
+
+    The ridge term is invariant to the unit of y (both terms scale alike), so the same
+    RIDGE serves the normalised training and a refit in ADC LSB.
+    """
+    m, n = h.shape
+    a = _augmented(m, n)
+    a[:m, :n] = h
+    c = np.linalg.lstsq(a, np.concatenate((y, np.zeros(n))), rcond=None)[0]
+    return c[:-1], float(c[-1])
 
 
 def check_settings(hidden: int, epochs: int, trainer: str, lr: float, goal: float) -> None:
@@ -176,13 +193,16 @@ def jacobian(p: np.ndarray, x: np.ndarray) -> np.ndarray:
 
 def _linear_layer(w: np.ndarray, x: np.ndarray, y: np.ndarray, a: np.ndarray
                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
-    """Hidden outputs into a[:, :n] (a[:, n] = 1), then the output layer by least squares.
+    """Hidden outputs into a[:m, :n] (a[:m, n] = 1, a[m:] = sqrt(RIDGE) [I 0]), then the
+    output layer by ridge least squares (the augmented system a c = [y; 0]).
 
-    Returns (U, c, r, E): U an orthonormal basis of the columns of a (SVD; directions with
-    singular value <= RCOND s_max dropped), c = (w2, b2) minimising E, r = a c - y.
+    Returns (U, c, r, E): U an orthonormal basis of the columns of the augmented a (SVD;
+    directions with singular value <= RCOND s_max dropped), c = (w2, b2) minimising
+    E = |h c - y|^2 + RIDGE |w2|^2, r = h c - y (the data rows only).
     """
+    m = x.size
     n = w.size // 2
-    h = a[:, :n]
+    h = a[:m, :n]
     np.multiply(x[:, None], w[:n], out=h)
     np.add(h, w[n:], out=h)
     np.tanh(h, out=h)
@@ -190,10 +210,20 @@ def _linear_layer(w: np.ndarray, x: np.ndarray, y: np.ndarray, a: np.ndarray
     if s[-1] <= RCOND * s[0]:
         k = int(np.count_nonzero(s > RCOND * s[0]))
         u, s, vt = u[:, :k], s[:k], vt[:k]
-    q = y @ u
-    r = u @ q
+    q = y @ u[:m]
+    c = (q / s) @ vt
+    r = u[:m] @ q
     r -= y
-    return u, (q / s) @ vt, r, float(r @ r)
+    return u, c, r, float(r @ r) + RIDGE * float(c[:n] @ c[:n]) + DECAY * float(w @ w)
+
+
+def _augmented(m: int, n: int) -> np.ndarray:
+    """The (m + n) x (n + 1) buffer of _linear_layer: a column of ones over the data rows,
+    the ridge rows sqrt(RIDGE) [I 0] below them."""
+    a = np.zeros((m + n, n + 1))
+    a[:m, n] = 1.0
+    a[m:, :n] = math.sqrt(RIDGE) * np.eye(n)
+    return a
 
 
 def _train_lm(p: np.ndarray, x: np.ndarray, y: np.ndarray, epochs: int,
@@ -201,7 +231,7 @@ def _train_lm(p: np.ndarray, x: np.ndarray, y: np.ndarray, epochs: int,
     n = (p.size - 1) // 3
     m = x.size
     w = p[:2 * n].copy()
-    a, a_n = np.ones((m, n + 1)), np.ones((m, n + 1))
+    a, a_n = _augmented(m, n), _augmented(m, n)
     jac = np.empty((m, 2 * n))
     jw, jb = jac[:, :n], jac[:, n:]
     xc = x[:, None]
@@ -215,17 +245,20 @@ def _train_lm(p: np.ndarray, x: np.ndarray, y: np.ndarray, epochs: int,
         if sse <= goal:
             stop = "goal"
             break
-        t = a[:, :n]
+        t = a[:m, :n]
         np.multiply(t, t, out=jb)
         np.subtract(1.0, jb, out=jb)
         np.multiply(jb, c[:n], out=jb)
         np.multiply(jb, xc, out=jw)
-        grad = r @ jac
+        grad = r @ jac + DECAY * w
         if float(np.abs(grad).max()) <= GTOL * m:
             stop = "gradient"
             break
-        jk = jac - u @ (u.T @ jac)
-        jtj = jk.T @ jk
+        g = u[:m].T @ jac
+        jk = jac - u[:m] @ g
+        jr = u[m:] @ g
+        jtj = jk.T @ jk + jr.T @ jr
+        jtj[np.diag_indices(2 * n)] += DECAY
         diag = jtj.diagonal()
         dmax = max(float(diag.max()), 1e-300)
         damp = np.full(2 * n, dmax) if k < SCALE_AFTER else np.maximum(diag, SCALE_FLOOR * dmax)

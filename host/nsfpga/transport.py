@@ -10,6 +10,15 @@ import serial
 
 from nsfpga.errors import DeviceError, InputError
 
+try:
+    from termios import error as _TermiosError
+except ImportError:  # not a POSIX host: pyserial raises only SerialException and OSError
+    class _TermiosError(Exception):  # type: ignore[no-redef]
+        """Never raised: stands in for termios.error where there is no termios."""
+
+# What a port that vanished (a pty whose other end closed, an unplugged adapter) raises.
+PORT_ERRORS = (serial.SerialException, OSError, _TermiosError)
+
 
 def open_port(port: str, baud: int = 115200, timeout: float = 0.05) -> serial.SerialBase:
     """Open ``port`` (a device path or a pyserial URL) in raw 8N1 mode.
@@ -31,7 +40,7 @@ def write_all(link: serial.SerialBase, data: bytes) -> None:
     try:
         link.write(data)
         link.flush()
-    except (serial.SerialException, OSError) as exc:
+    except PORT_ERRORS as exc:
         raise DeviceError(f"port {link.name} failed while writing: {exc}") from None
 
 
@@ -40,5 +49,13 @@ def read_some(link: serial.SerialBase, size: int = 4096) -> bytes:
     try:
         waiting = link.in_waiting
         return link.read(max(1, min(size, waiting)) if waiting else 1)
-    except (serial.SerialException, OSError) as exc:
+    except PORT_ERRORS as exc:
         raise DeviceError(f"port {link.name} failed while reading: {exc}") from None
+
+
+def discard_input(link: serial.SerialBase) -> None:
+    """Drop whatever the port has buffered (stale replies); a failing port is a DeviceError."""
+    try:
+        link.reset_input_buffer()
+    except PORT_ERRORS as exc:
+        raise DeviceError(f"port {link.name} failed while flushing: {exc}") from None

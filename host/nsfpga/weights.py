@@ -36,7 +36,7 @@ import numpy as np
 
 from nsfpga.errors import InputError
 from nsfpga.model import bp
-from nsfpga.training import Network
+from nsfpga.training import Network, output_layer
 
 FORMAT = "nsfpga-bp-weights"
 VERSION = 1
@@ -72,9 +72,7 @@ def quantise_network(net: Network, theta_rad: np.ndarray, y_v: np.ndarray, adc_f
             d = bp.dequantise(q)
             x = np.mod(np.asarray(theta_rad, dtype=np.float64), 2 * np.pi) / np.pi - 1.0
             t = np.tanh(np.outer(x, d["w1"]) + d["b1"])
-            a = np.hstack((t, np.ones((t.shape[0], 1))))
-            c = np.linalg.lstsq(a, np.asarray(y_v, dtype=np.float64) / lsb, rcond=None)[0]
-            w2, b2 = c[:-1], float(c[-1])
+            w2, b2 = output_layer(t, np.asarray(y_v, dtype=np.float64) / lsb)
             q = bp.quantise(w1, b1, w2, b2, fmt)
     except ValueError as exc:
         raise InputError(f"the network cannot be quantised for bp_infer: {exc}") from None
