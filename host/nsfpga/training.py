@@ -8,27 +8,27 @@ The network maps the normalised encoder angle to the normalised gyro output::
 
 Two trainers (both deterministic for a given seed, same initial weights):
 
-* ``lm``: Levenberg-Marquardt on the sum of squared errors with two tiny penalties,
-  E = sum (f(x_i) - y_n,i)^2 + RIDGE |w2|^2 + DECAY |(w1, b1)|^2, by variable projection:
-  the output layer (w2, b2) is linear, so for every hidden layer (w1, b1) it is set to its
-  ridge least-squares optimum (SVD of the hidden outputs and a column of ones stacked on
+* ``lm``: Levenberg-Marquardt on the sum of squared errors with two tiny penalties, E = sum
+  (f(x_i) - y_n,i)^2 + RIDGE |w2|^2 + DECAY |(w1, b1)|^2, by variable projection: the output
+  layer (w2, b2) is linear, so for every hidden layer (w1, b1) it is set to its ridge
+  least-squares optimum (SVD of the hidden outputs and a column of ones stacked on
   sqrt(RIDGE) [I 0]; singular values <= RCOND s_max dropped) and LM runs on the 2N hidden
   weights only, with Kaufman's Jacobian J = P_perp dF/d(w1, b1) (P_perp projects out the
-  span of the augmented hidden outputs). The penalties change a good fit's E by < 1e-6 of
-  itself but keep LM out of the flat valleys where two neurons cancel with output weights
-  of 1e4 .. 1e8 (or a neuron becomes a step, |w1| > 1e4): such networks fit the same
-  points no better, do not fit the core's weight formats, and amplify the tanh table's
-  error into arc-seconds of heading. Each epoch solves (J^T J + mu D) dp = -J^T r; a step is taken when
-  it lowers E (gain ratio rho > 0), then mu *= max(1/3, 1 - (2 rho - 1)^3), else
-  mu *= nu, nu *= 2 (Nielsen's rule; mu starts at MU_START). D = max diag(J^T J) I for
-  the first SCALE_AFTER epochs (while the fit finds its basin), then Marquardt's scaling
-  D = diag(max(diag(J^T J), SCALE_FLOOR max diag(J^T J))), which lets a neuron whose
-  columns have become small (a steep tanh) still move. The initial output layer is
-  replaced by its optimum for the initial hidden layer. Stops at ``epochs`` epochs; or
-  when E <= goal ("goal"); or on convergence ("converged": an accepted step whose actual
-  and predicted reductions of E are both at most FTOL E, or whose size is at most XTOL of
-  the hidden weights' norm); or |J^T r|_inf <= GTOL times the number of points
-  ("gradient"); or mu beyond MU_MAX with no step lowering E ("mu_max").
+  span of the augmented hidden outputs). The penalties are a few 1e-4 of a good fit's E (at
+  most 3e-3 on paper-scenario seeks) but keep LM out of the flat valleys where two neurons
+  cancel with output weights of 1e4 .. 1e8 (or a neuron becomes a step, |w1| > 1e4): such
+  networks fit the same points no better, do not fit the core's weight formats, and amplify
+  the tanh table's error into arc-seconds of heading. Each epoch solves (J^T J + mu D) dp =
+  -J^T r (J, r with the penalties' rows); a step is taken when it lowers E (gain ratio rho >
+  0), then mu *= max(1/3, 1 - (2 rho - 1)^3), else mu *= nu, nu *= 2 (Nielsen's rule; mu
+  starts at MU_START). D = max diag(J^T J) I for the first SCALE_AFTER epochs (while the fit
+  finds its basin), then Marquardt's scaling D = diag(max(diag(J^T J), SCALE_FLOOR max
+  diag(J^T J))), which lets a neuron whose columns have become small (a steep tanh) still
+  move. The initial output layer is replaced by its optimum for the initial hidden layer.
+  Stops at ``epochs`` epochs; or when E <= goal ("goal"); or on convergence ("converged": an
+  accepted step whose actual and predicted reductions of E are both at most FTOL E, or whose
+  size is at most XTOL of the hidden weights' norm); or |J^T r|_inf <= GTOL times the number
+  of points ("gradient"); or mu beyond MU_MAX with no step lowering E ("mu_max").
 * ``delta``: the paper's plain delta rule: online gradient descent, one step per point
   in the data order, w <- w + lr e df/dw with e = y_n - f(x); stops when the squared error
   accumulated over an epoch d = sum e^2 falls below ``goal`` or at ``epochs``. The paper
