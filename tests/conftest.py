@@ -41,9 +41,15 @@ def sim(request: pytest.FixtureRequest) -> str:
 
 
 # Known-slow tests first, so that with pytest-xdist they start at once and overlap the rest.
-SLOW_FIRST = ("tests/system/test_monte_carlo.py", "tests/synth/test_synth.py")
+SLOW_FIRST = ("tests/synth/test_fpga_flow.py::test_ecp5_flow_meets_100mhz",
+              "tests/system/test_monte_carlo.py")
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
     del config
-    items.sort(key=lambda item: not item.nodeid.startswith(SLOW_FIRST))
+
+    def rank(item: pytest.Item) -> int:
+        hits = [i for i, p in enumerate(SLOW_FIRST) if item.nodeid.startswith(p)]
+        return hits[0] if hits else len(SLOW_FIRST)
+
+    items.sort(key=rank)

@@ -1,11 +1,12 @@
-"""The FPGA flow's checks: board tops lint clean, the top has no latches or combinational
-loops (and the checks catch a planted latch and loop). yowasp tools run in the repository
-(their sandbox). The ECP5 timing check is not here yet: the routed core does not meet
-100 MHz on every placement (tools/fpga_flow.py, `make synth-report`).
+"""The FPGA flow's checks: the ECP5 flow (tools/fpga_flow.py, `make bitstream`) meets the
+100 MHz target and writes the bitstream, board tops lint clean, the top has no latches or
+combinational loops (and the checks catch a planted latch and loop). yowasp tools run in
+the repository (their sandbox), their outputs go to build/.
 """
 
 from __future__ import annotations
 
+import json
 import shutil
 import subprocess
 import sys
@@ -18,6 +19,9 @@ RTL = ROOT / "rtl"
 OUT = ROOT / "build" / "synth"
 STUBS = Path(__file__).resolve().parent / "stubs" / "vendor_stubs.v"
 CORE = sorted(RTL.glob("*.v"))
+FPGA = ROOT / "build" / "fpga" / "ecp5"
+BITSTREAM = ROOT / "build" / "bitstream" / "ulx3s.bit"
+TARGET_MHZ = 100.0
 LATCHES = "t:$dlatch t:$adlatch t:$dlatchsr t:$_DLATCH_* t:$_DLATCHSR_*"
 
 
@@ -59,3 +63,26 @@ def test_checks_catch_faults(fault: str, tmp_path: Path) -> None:
                   f"opt_clean; check -assert; select -assert-none {LATCHES}")
     assert proc.returncode != 0
     assert ("logic loop" if fault == "loop" else "Assertion failed") in proc.stderr, proc.stderr
+
+
+def test_ecp5_flow_meets_100mhz() -> None:
+    """`tools/fpga_flow.py bitstream` end to end on the ULX3S top (the whole core, its PLL
+    and pins): Yosys synth_ecp5, nextpnr-ecp5 on LFE5U-25F speed 6 at 100 MHz, ecppack.
+    The routed core clock meets 100 MHz, the placed design is the whole core (its DSP
+    multipliers and block RAMs are there, thousands of LUTs), and the bitstream is written.
+    The slowest test (several minutes): conftest.py starts it first."""
+    proc = subprocess.run([sys.executable, str(ROOT / "tools" / "fpga_flow.py"), "bitstream"],
+                          cwd=ROOT, capture_output=True, text=True, timeout=3000)
+    assert proc.returncode in (0, 1), proc.stdout[-2000:] + proc.stderr[-3000:]
+    rpt = json.loads((FPGA / "nextpnr_report.json").read_text())
+    clocks = {k: v for k, v in rpt["fmax"].items() if v["constraint"] == TARGET_MHZ}
+    assert len(clocks) == 1, f"one clock constrained at {TARGET_MHZ} MHz: {rpt['fmax']}"
+    (name, clk), = clocks.items()
+    print(f"{name}: {clk['achieved']:.2f} MHz (target {TARGET_MHZ:.0f}); {proc.stdout.strip()}")
+    assert clk["achieved"] >= TARGET_MHZ, f"{name} routes at {clk['achieved']:.2f} MHz"
+    used = {k: v["used"] for k, v in rpt["utilization"].items()}
+    assert used["TRELLIS_COMB"] > 4000 and used["TRELLIS_FF"] > 2000, used
+    assert used["MULT18X18D"] >= 8 and used["DP16KD"] >= 1 and used["EHXPLLL"] == 1, used
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert BITSTREAM.stat().st_size > 100_000, f"{BITSTREAM} is {BITSTREAM.stat().st_size} bytes"
+    assert BITSTREAM.stat().st_mtime >= (FPGA / "ulx3s.config").stat().st_mtime
