@@ -180,7 +180,11 @@ def bp_report(theta_rad: Any, y_v: Any, opts: Any, adc: Any) -> dict[str, Any]:
 def add_to_report(report: dict[str, Any], theta_rad: Any, y_v: Any, ls_fit: Fit, opts: Any,
                   adc: Any) -> dict[str, Any] | None:
     """The shared tail of ``fit`` and ``seek``: ls_* keys, for bp/all the bp_* keys, then
-    --weights-out and --plot. Returns the :func:`bp_report` dict (None for --method ls)."""
+    --weights-out and --plot. Returns the :func:`bp_report` dict (None for --method ls).
+
+    A network that cannot be trained or quantised on these data does not cost the LS
+    result: the report gets ``bp_error`` (the reason) instead of the bp_* keys, no weights
+    file is written, the plot shows the LS fit only, and None is returned."""
     method = getattr(opts, "method", "ls")
     report["fit_method"] = method
     report["ls_heading_deg"] = ls_fit.heading_deg
@@ -189,7 +193,11 @@ def add_to_report(report: dict[str, Any], theta_rad: Any, y_v: Any, ls_fit: Fit,
     report["ls_residual_std_v"] = float(np.std(r, ddof=1)) if r.size > 1 else 0.0
     out = None
     if method in ("bp", "all"):
-        out = bp_report(theta_rad, y_v, opts, adc)
+        try:
+            out = bp_report(theta_rad, y_v, opts, adc)
+        except InputError as exc:
+            report["bp_error"] = str(exc)
+    if out is not None:
         report.update(out["keys"])
         wpath = getattr(opts, "weights_out", None)
         if wpath:

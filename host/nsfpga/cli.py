@@ -46,7 +46,9 @@ commands:
          validate a BP weights file (nsfpga fit/seek --weights-out) and load it into the
          instrument's network block (or the simulated instrument's)
 
-Exit status: 0 success, 1 instrument/device error, 2 bad input or usage, 130 interrupted.
+Exit status: 0 success, 1 instrument/device error or a BP network that cannot be fitted
+or quantised on the data (the LS result is still printed, with bp_error), 2 bad input or
+usage, 130 interrupted.
 Run 'nsfpga COMMAND --help' for the options of a command.
 """
 
@@ -384,6 +386,10 @@ def _cmd_fit(args: argparse.Namespace) -> int:
     out = json_report(result) + "\n" if args.json else text_report(result) + engine_text(result)
     sys.stdout.write(out)
     sys.stdout.flush()
+    if result.get("bp_error"):
+        print(f"{PROG}: error: BP fit failed ({result['bp_error']}); the LS result stands",
+              file=sys.stderr)
+        return 1
     return 0
 
 

@@ -196,6 +196,8 @@ def text_report(result: Mapping[str, Any]) -> str:
 def _methods_lines(result: Mapping[str, Any]) -> list[str]:
     """LS beside BP (``--method bp|all``): each heading with its residual sum and std."""
     bp = _num(result.get("bp_heading_deg"))
+    if result.get("bp_error"):
+        return [f"BP fit             failed: {result['bp_error']}"]
     if bp is None:
         return []
     ls = _num(result.get("ls_heading_deg"))

@@ -24,11 +24,11 @@ BP_KEYS = ("bp_heading_deg", "bp_residual_sum_v", "bp_residual_std_v", "bp_peak_
 LS_KEYS = ("ls_heading_deg", "ls_residual_sum_v", "ls_residual_std_v")
 
 
-def write_seek(folder, noise_v: float, seed: int = 2, n: int = 90):
+def write_seek(folder, noise_v: float, seed: int = 2, n: int = 90, adc_bits: int = 24):
     """A seek's records file, written by RecordWriter (window sums of 1000 samples)."""
-    lsb = 10.0 / 2**23
+    lsb = 10.0 / 2**(adc_bits - 1)
     rng = np.random.default_rng(seed)
-    with RecordWriter("sim", cpr=CPR, adc_fs_v=10.0, folder=folder,
+    with RecordWriter("sim", cpr=CPR, adc_fs_v=10.0, adc_bits=adc_bits, folder=folder,
                       meta={"truth_heading_deg": TRUTH}) as w:
         for i in range(n):
             enc = i * CPR // n
@@ -94,6 +94,30 @@ def test_plot_and_weights_out(tmp_path, capsys):
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 5000
     w = load_weights(wj, bp.DEFAULT)
     assert w.qnet.hidden == 5
+
+
+def test_unquantisable_network_keeps_the_ls_result(tmp_path, capsys):
+    """An ADC word so fine (48 bits) that the fitted output weights, in LSB, are beyond the
+    core's s24 words at any shift: the LS heading is still reported, bp_error says why, no
+    weights file is written, the plot shows the LS fit, and the exit status is 1."""
+    path = write_seek(tmp_path, 2.1e-3, adc_bits=48)
+    png, wj = tmp_path / "fig.png", tmp_path / "w.json"
+    code = cli.main(["fit", str(path), "--method", "all", "--json", "--plot", str(png),
+                     "--weights-out", str(wj)])
+    out = capsys.readouterr()
+    assert code == 1
+    res = json.loads(out.out)
+    rec = read_records(path)
+    assert res["heading_deg"] == res["ls_heading_deg"] == fit_ls(rec.theta_rad,
+                                                                 rec.gyro_v).heading_deg
+    assert "cannot be quantised" in res["bp_error"] and "output weights" in res["bp_error"]
+    assert not any(k in res for k in BP_KEYS) and not wj.exists()
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "BP fit failed" in out.err and "the LS result stands" in out.err
+    assert "Traceback" not in out.err
+    code = cli.main(["fit", str(path), "--method", "bp"])
+    text = capsys.readouterr().out
+    assert code == 1 and "BP fit             failed: " in text and "LS heading" not in text
 
 
 @pytest.mark.parametrize("argv, msg", [
