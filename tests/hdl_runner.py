@@ -26,6 +26,15 @@ RTL = ROOT / "rtl"
 BUILD = ROOT / "build" / "cocotb"
 SIMULATORS = ("icarus", "verilator")
 
+# Every Verilator build compiles the same runtime (verilated.cpp, verilated_vpi.cpp, ...):
+# ~15 s of the ~17 s a small block takes. ccache (make setup installs it) compiles it once
+# per run and serves the other builds from build/ccache. The cwd is not hashed (no -g), so
+# builds in different folders share the entries.
+if shutil.which("ccache") and "OBJCACHE" not in os.environ:
+    os.environ["OBJCACHE"] = "ccache"
+    os.environ.setdefault("CCACHE_DIR", str(ROOT / "build" / "ccache"))
+    os.environ.setdefault("CCACHE_NOHASHDIR", "1")
+
 
 def rtl_sources(*names: str) -> list[Path]:
     """Paths of rtl/<name>.v for each name."""

@@ -99,6 +99,13 @@ def ops(rng: random.Random, w: int, n: int, mode: int | None) -> list[Op]:
     return res
 
 
+def share(n: int, w: int) -> int:
+    """Random operations for this run: all n, except a quarter of them on Icarus for the
+    wide builds (W > 80), which it simulates several times slower than Verilator; the
+    Verilator run of the same parameter set drives all n."""
+    return n if w <= 80 or not cocotb.SIM_NAME.lower().startswith("icarus") else n // 4
+
+
 async def reset(dut) -> None:
     Clock(dut.clk, 10, unit="ns").start(start_high=False)
     dut.rst.value = 1
@@ -173,7 +180,7 @@ async def rotate_random(dut) -> None:
     w, it, zw, _ = params()
     rng = random.Random(21)
     await reset(dut)
-    items = ops(rng, w, 220, cm.ROTATE)
+    items = ops(rng, w, share(220, w), cm.ROTATE)
     _, out = await bench(dut, items, rng, 0.7, 0.7, w)
     check(items, out, w, it, zw)
 
@@ -184,7 +191,7 @@ async def vector_random(dut) -> None:
     w, it, zw, _ = params()
     rng = random.Random(22)
     await reset(dut)
-    items = ops(rng, w, 220, cm.VECTOR)
+    items = ops(rng, w, share(220, w), cm.VECTOR)
     _, out = await bench(dut, items, rng, 0.7, 0.7, w)
     check(items, out, w, it, zw)
 
@@ -195,7 +202,7 @@ async def mixed_modes_backpressure(dut) -> None:
     w, it, zw, _ = params()
     rng = random.Random(23)
     await reset(dut)
-    items = ops(rng, w, 80, None)
+    items = ops(rng, w, share(80, w), None)
     _, out = await bench(dut, items, rng, 0.5, 0.15, w)
     check(items, out, w, it, zw)
 
@@ -207,7 +214,7 @@ async def latency_and_throughput(dut) -> None:
     w, it, zw, pipe = params()
     rng = random.Random(24)
     await reset(dut)
-    items = ops(rng, w, 12 if not pipe else 3 * it, None)
+    items = ops(rng, w, 12 if not pipe else share(3 * it, w), None)
     accepted, out = await bench(dut, items, rng, 1.0, 1.0, w)
     lat = it + 2 if pipe else 2 * it + 2
     assert [c for c, *_ in out] == [a + lat for a in accepted]
