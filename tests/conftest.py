@@ -41,7 +41,7 @@ def sim(request: pytest.FixtureRequest) -> str:
 
 
 # Known-slow tests first, so that with pytest-xdist they start at once and overlap the rest.
-SLOW_FIRST = ("tests/synth/test_fpga_flow.py::test_ecp5_flow_meets_100mhz",
+SLOW_FIRST = ("tests/synth/test_fpga_flow.py::test_ecp5_flow_meets_100mhz_and_report",
               "tests/system/test_monte_carlo.py")
 
 

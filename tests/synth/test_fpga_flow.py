@@ -65,14 +65,23 @@ def test_checks_catch_faults(fault: str, tmp_path: Path) -> None:
     assert ("logic loop" if fault == "loop" else "Assertion failed") in proc.stderr, proc.stderr
 
 
-def test_ecp5_flow_meets_100mhz() -> None:
-    """`tools/fpga_flow.py bitstream` end to end on the ULX3S top (the whole core, its PLL
-    and pins): Yosys synth_ecp5, nextpnr-ecp5 on LFE5U-25F speed 6 at 100 MHz, ecppack.
-    The routed core clock meets 100 MHz, the placed design is the whole core (its DSP
-    multipliers and block RAMs are there, thousands of LUTs), and the bitstream is written.
-    The slowest test (several minutes): conftest.py starts it first."""
-    proc = subprocess.run([sys.executable, str(ROOT / "tools" / "fpga_flow.py"), "bitstream"],
+def _flow(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, str(ROOT / "tools" / "fpga_flow.py"), *args],
                           cwd=ROOT, capture_output=True, text=True, timeout=3000)
+
+
+def test_ecp5_flow_meets_100mhz_and_report() -> None:
+    """`make bitstream` then `make synth-report`, end to end, in one test (the report reuses
+    the ECP5 build; conftest.py starts this, the slowest test, first).
+
+    Bitstream: the ULX3S top (the whole core, its PLL and pins), Yosys synth_ecp5,
+    nextpnr-ecp5 on LFE5U-25F speed 6 at 100 MHz, ecppack. The routed core clock meets
+    100 MHz, the placed design is the whole core (DSP multipliers, block RAMs, thousands of
+    LUTs) and the bitstream is written.
+    Report: build/synth/report.json holds LUTs, FFs, DSPs and BRAMs for ecp5, ice40 and
+    xilinx; ecp5's fmax is the routed one; a target that does not fit says by how much and
+    names its largest block; one without place and route says why it has no fmax."""
+    proc = _flow("bitstream")
     assert proc.returncode in (0, 1), proc.stdout[-2000:] + proc.stderr[-3000:]
     rpt = json.loads((FPGA / "nextpnr_report.json").read_text())
     clocks = {k: v for k, v in rpt["fmax"].items() if v["constraint"] == TARGET_MHZ}
@@ -86,3 +95,34 @@ def test_ecp5_flow_meets_100mhz() -> None:
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert BITSTREAM.stat().st_size > 100_000, f"{BITSTREAM} is {BITSTREAM.stat().st_size} bytes"
     assert BITSTREAM.stat().st_mtime >= (FPGA / "ulx3s.config").stat().st_mtime
+
+    proc = _flow("report", "--jobs", "1")
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-3000:]
+    print(proc.stdout)
+    rep = json.loads((ROOT / "build" / "synth" / "report.json").read_text())
+    assert sorted(rep) == ["ecp5", "ice40", "xilinx"]
+    for target, r in rep.items():
+        for key in ("luts", "ffs", "dsps", "brams"):
+            assert isinstance(r[key], int) and r[key] >= (1 if key != "brams" else 0), (target, r)
+        assert r["luts"] > 2000 and r["ffs"] > 1000, (target, r)
+        assert target in proc.stdout
+        if r["fits"] and r["fmax_mhz"] is not None:
+            assert r["meets_timing"] == (r["fmax_mhz"] >= r["target_mhz"]), r
+        elif not r["fits"]:
+            assert r["over_by"] and all(r[k] - r["available"][k] == v
+                                        for k, v in r["over_by"].items()), r
+            assert "over" in r["fmax_note"], r
+        else:
+            assert r["fmax_note"], r
+    ecp5 = rep["ecp5"]
+    assert ecp5["source"] == "nextpnr" and ecp5["fits"] and ecp5["meets_timing"]
+    assert ecp5["fmax_mhz"] == round(clk["achieved"], 2)
+    assert ecp5["luts"] == used["TRELLIS_COMB"] and ecp5["dsps"] == used["MULT18X18D"]
+    ice40 = rep["ice40"]
+    assert ice40["blocks"] and ice40["largest_block"] == max(
+        ice40["blocks"], key=lambda b: b["luts"])["block"]
+    if not ice40["fits"]:
+        assert ice40["largest_block"] in ice40["fmax_note"]
+    else:
+        assert ice40["fmax_mhz"] is not None
+    assert rep["xilinx"]["fmax_mhz"] is None and "Vivado" in rep["xilinx"]["fmax_note"]
