@@ -39,14 +39,9 @@ module arty_a7_top #(
 
     // Reset synchroniser: asynchronous assert, synchronous release.
     wire arst = ~ck_rst_n;
-    (* ASYNC_REG = "TRUE" *) reg [RST_STAGES-1:0] rst_chain;
+    wire rst;
 
-    always @(posedge clk or posedge arst) begin
-        if (arst) rst_chain <= {RST_STAGES{1'b1}};
-        else      rst_chain <= {rst_chain[RST_STAGES-2:0], 1'b0};
-    end
-
-    wire rst = rst_chain[RST_STAGES-1];
+    reset_sync #(.STAGES(RST_STAGES)) u_reset (.clk(clk), .arst(arst), .rst(rst));
 
     nsfpga_top #(
         .CLK_HZ(CLK_HZ),

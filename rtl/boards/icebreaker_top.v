@@ -70,14 +70,10 @@ module icebreaker_top #(
 
     // Reset synchroniser: asynchronous assert, synchronous release.
     wire arst = ~btn_n | ~pll_locked;
-    (* ASYNC_REG = "TRUE" *) reg [RST_STAGES-1:0] rst_chain;
+    wire rst;
 
-    always @(posedge clk or posedge arst) begin
-        if (arst) rst_chain <= {RST_STAGES{1'b1}};
-        else      rst_chain <= {rst_chain[RST_STAGES-2:0], 1'b0};
-    end
+    reset_sync #(.STAGES(RST_STAGES)) u_reset (.clk(clk), .arst(arst), .rst(rst));
 
-    wire rst = rst_chain[RST_STAGES-1];
     wire led_busy, led_done, led_error;
 
     nsfpga_top #(

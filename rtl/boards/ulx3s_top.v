@@ -8,7 +8,7 @@
 //   the loop-filter attributes are what prjtrellis' `ecppll -i 25 -o 100` computes.
 // Reset: rst is asserted asynchronously while the FIRE1 button (btn[1], active high) is
 //   pressed or the PLL is not locked, and released synchronously RST_STAGES core clocks
-//   after both are gone (a flop chain clocked by the core clock, asynchronously preset).
+//   after both are gone (rtl/reset_sync.v).
 // Core: nsfpga_top with CLK_HZ = 100 MHz and CLKS_PER_BIT = round(CLK_HZ / BAUD) = 868
 //   (115 200 baud: 115 207 baud actual, +0.006 %); the UART is the ULX3S FTDI (US1) port.
 // Pins (constraints/ulx3s.lpf; all LVCMOS33, every input synchronised inside the core):
@@ -88,14 +88,9 @@ module ulx3s_top #(
 
     // Reset synchroniser: asynchronous assert, synchronous release.
     wire arst = btn_fire1 | ~pll_locked;
-    (* ASYNC_REG = "TRUE" *) reg [RST_STAGES-1:0] rst_chain;
+    wire rst;
 
-    always @(posedge clk or posedge arst) begin
-        if (arst) rst_chain <= {RST_STAGES{1'b1}};
-        else      rst_chain <= {rst_chain[RST_STAGES-2:0], 1'b0};
-    end
-
-    wire rst = rst_chain[RST_STAGES-1];
+    reset_sync #(.STAGES(RST_STAGES)) u_reset (.clk(clk), .arst(arst), .rst(rst));
 
     nsfpga_top #(
         .CLK_HZ(CLK_HZ),
