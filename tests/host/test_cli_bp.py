@@ -120,6 +120,18 @@ def test_unquantisable_network_keeps_the_ls_result(tmp_path, capsys):
     assert code == 1 and "BP fit             failed: " in text and "LS heading" not in text
 
 
+def test_few_points_warning_is_one_line(tmp_path, capsys):
+    """More weights than points: the fit runs, and the warning is one line on stderr."""
+    path = write_seek(tmp_path, 2.1e-3, n=6)
+    code = cli.main(["fit", str(path), "--method", "bp"])
+    err = capsys.readouterr().err
+    assert code == 0
+    lines = [ln for ln in err.splitlines() if "points" in ln]
+    assert lines == ["nsfpga: warning: 16 weights for 6 points: the network can interpolate "
+                     "the noise"], err
+    assert "training.train(" not in err and "Traceback" not in err
+
+
 @pytest.mark.parametrize("argv, msg", [
     (["--method", "bp", "--hidden", "0"], "hidden"),
     (["--method", "bp", "--epochs", "0"], "epochs"),
