@@ -36,7 +36,7 @@ test-fast: lint
 	$(PY) -m pytest -n $(JOBS) tests/host tests/rtl -k "not verilator"
 
 lint:
-	$(VENV)/bin/ruff check host tests bench
+	$(VENV)/bin/ruff check host tests bench tools
 
 regmap:
 	$(PY) -m nsfpga.regmap --write

@@ -84,21 +84,30 @@ def tool(name: str) -> str:
     return exe
 
 
+def progress(msg: str) -> None:
+    """One line on stderr per step: the long ones (place and route) take minutes."""
+    print(f"fpga_flow: {msg}", file=sys.stderr, flush=True)
+
+
 def run(cmd: list[str], log: Path) -> None:
     """Run one tool in the repository (the yowasp sandbox root); its output goes to log."""
     log.parent.mkdir(parents=True, exist_ok=True)
+    t0 = time.monotonic()
+    progress(f"{cmd[0]} ... (output in {rel(log)})")
     with log.open("w") as fh:
         proc = subprocess.run([tool(cmd[0]), *cmd[1:]], cwd=ROOT, stdout=fh,
                               stderr=subprocess.STDOUT, text=True, timeout=3600)
     if proc.returncode != 0:
         tail = "\n".join(log.read_text().splitlines()[-25:])
         raise RuntimeError(f"{cmd[0]} failed (log {log.relative_to(ROOT)}):\n{tail}")
+    progress(f"{cmd[0]} done in {time.monotonic() - t0:.0f} s")
 
 
 def cached(outputs: list[Path], key: str, step: Any) -> bool:
     """Run step() unless outputs exist with the same input hash; True if it was skipped."""
     stamp = outputs[0].with_suffix(outputs[0].suffix + ".hash")
     if all(p.exists() for p in outputs) and stamp.exists() and stamp.read_text() == key:
+        progress(f"{rel(outputs[0])} is up to date (inputs unchanged)")
         return True
     step()
     stamp.write_text(key)
