@@ -8,18 +8,25 @@ VERILATOR_ROOT = $(shell $(PY) -c 'import os, verilator; print(os.path.dirname(v
 export VERILATOR_ROOT
 export PATH := $(VERILATOR_ROOT)/bin:$(CURDIR)/$(VENV)/bin:$(PATH)
 
-APT_PACKAGES := iverilog g++ make perl ccache
+APT_PACKAGES := iverilog g++ make perl
+# Optional: ccache lets the Verilator builds of the tests share the compiled runtime.
+APT_OPTIONAL := ccache
 JOBS ?= 2
 
 .PHONY: setup test test-fast lint regmap bench clean bitstream synth-report
 
 setup:
-	@missing=""; for tool in iverilog g++ make perl ccache; do \
+	@SUDO=$$( [ "$$(id -u)" = 0 ] || echo sudo ); \
+	missing=""; for tool in $(APT_PACKAGES); do \
 	  command -v $$tool >/dev/null 2>&1 || missing="$$missing $$tool"; done; \
 	if [ -n "$$missing" ]; then \
 	  echo "installing Debian packages for:$$missing"; \
-	  SUDO=$$( [ "$$(id -u)" = 0 ] || echo sudo ); \
-	  $$SUDO apt-get update && $$SUDO apt-get install -y $(APT_PACKAGES); \
+	  $$SUDO apt-get update && $$SUDO apt-get install -y $(APT_PACKAGES) || exit 1; \
+	fi; \
+	if ! command -v ccache >/dev/null 2>&1; then \
+	  echo "installing Debian's ccache (the test builds share the Verilator runtime)"; \
+	  { [ -n "$$missing" ] || $$SUDO apt-get update; } && $$SUDO apt-get install -y $(APT_OPTIONAL) \
+	    || echo "ccache not installed: the tests still run, their Verilator builds take longer"; \
 	fi
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --upgrade pip
