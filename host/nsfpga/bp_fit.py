@@ -14,6 +14,7 @@ bit-exact models (sweep of model.bp on a 2^10 grid fed to model.accumulator.accu
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -175,6 +176,15 @@ def bp_report(theta_rad: Any, y_v: Any, opts: Any, adc: Any) -> dict[str, Any]:
     net = bfit.network
     doc = weights.document(q, real, net.y_off / lsb, net.y_scale / lsb, fs_v, bits, train_info)
     return {"keys": keys, "fit": bfit, "qnet": q, "weights": doc}
+
+
+def say_bp_error(report: dict[str, Any]) -> bool:
+    """After the report is printed: one error line on stderr if the BP fit failed (True)."""
+    if not report.get("bp_error"):
+        return False
+    print(f"nsfpga: error: BP fit failed ({report['bp_error']}); the LS result stands",
+          file=sys.stderr)
+    return True
 
 
 def add_to_report(report: dict[str, Any], theta_rad: Any, y_v: Any, ls_fit: Fit, opts: Any,

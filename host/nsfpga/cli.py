@@ -375,7 +375,7 @@ def _cmd_fit(args: argparse.Namespace) -> int:
         status=records.status,
         **engine,
     )
-    from nsfpga.bp_fit import add_to_report, check_options
+    from nsfpga.bp_fit import add_to_report, check_options, say_bp_error
 
     check_options(args)
     adc = (_meta_float(records.meta, "adc_fs_v") or 10.0,
@@ -387,11 +387,7 @@ def _cmd_fit(args: argparse.Namespace) -> int:
     out = json_report(result) + "\n" if args.json else text_report(result) + engine_text(result)
     sys.stdout.write(out)
     sys.stdout.flush()
-    if result.get("bp_error"):
-        print(f"{PROG}: error: BP fit failed ({result['bp_error']}); the LS result stands",
-              file=sys.stderr)
-        return 1
-    return 0
+    return 1 if say_bp_error(result) else 0
 
 
 def validate_seek_args(args: argparse.Namespace) -> None:

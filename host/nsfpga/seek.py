@@ -390,8 +390,8 @@ def run_seek_command(args: argparse.Namespace) -> int:
         report["error_arcsec"] = wrap_deg_diff(report["heading_deg"],
                                                truth["heading_deg"]) * 3600.0
     print(json_report(report) if args.json else text_report(report))
-    if report.get("bp_error"):
-        print(f"nsfpga: error: BP fit failed ({report['bp_error']}); the LS result stands",
-              file=sys.stderr)
+    from nsfpga.bp_fit import say_bp_error
+
+    if say_bp_error(report):
         return 1
     return 0 if result.complete else 1
