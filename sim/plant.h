@@ -1,20 +1,41 @@
 // SPDX-License-Identifier: Apache-2.0
 // The instrument around the FPGA: turntable, encoder, gyro and its ADC (an SPI ADC or a
-// sigma-delta modulator).
+// sigma-delta modulator). docs/scenarios.md states the models, frames and signs.
 //
 // One call of Plant::clock() is one period of the core's clk. The plant reads the core's
 // outputs sampled at that rising edge (step/dir, the SPI ADC's sclk/cs_n, the modulator
 // clock) and produces the encoder and ADC inputs the core sees at the next one.
 //
+// Frames: theta is the table's true angle, counter-clockwise (forward, dir = 1) from the
+// encoder's zero (the index); angle() holds it in counts. The gyro's sensitive axis is
+// horizontal; at theta = 0 it points heading_deg east of true north, so the north
+// component of the Earth rate it senses is Omega cos(lat) cos(theta - psi), psi =
+// heading_deg.
+//
 // Turntable: each rising edge of step moves the commanded position by counts_per_step
-// encoder counts (forward if dir = 1) plus a normal indexing error (sigma
-// step_error_counts). The true angle (double, in counts) follows the commanded position at
-// no more than 1 count per clks_per_count clocks, so encoder edges are never closer than
-// that.
-// Encoder: count = floor(angle) mod CPR; {A,B} from the position mod 4 with the forward
-// sequence 00, 10, 11, 01; Z high while count == 0.
-// Gyro: y = R + drift * t + A cos(theta - psi) (+ noise), theta the true angle in radians,
-// t = cycles * seconds_per_clk.
+// encoder counts (forward if dir = 1) plus a normal error (sigma step_error_counts, the
+// stepper's own, from the legacy random stream). The true angle (double, in counts)
+// follows the commanded position at no more than 1 count per clks_per_count clocks, so
+// encoder edges are never closer than that. A move begins at a step edge while the table
+// is not moving and ends (the stop) when neither a step edge nor motion came for
+// stop_quiet_clks clocks; at the stop the table comes to rest an indexing error
+// N(0, index_error_arcsec) away from where the stepper put it (it creeps there at the same
+// rate; its own stream), and the stop's time is the last clock of motion.
+// Encoder: reading r = theta + e(theta), e = eccentricity [sin(theta - delta) + sin(delta)]
+// (an eccentric disc's first harmonic, zero at the index); count = floor(r) mod CPR;
+// {A,B} from floor(r) mod 4 with the forward sequence 00, 10, 11, 01; Z high while
+// count == 0. The gyro sees the true theta.
+// Gyro: y = R + drift_uv_s t + A cos(theta - psi) [+ scale (e_slow(t) + ring(t - t_stop))
+//   - tilt_v cos(theta - alpha)] (+ white noise at the ADC), A = amplitude_v, tilt_v =
+//   scale Omega sin(lat) beta (the axis tilted by beta toward alpha: the sensitive axis'
+//   elevation is -beta cos(theta - alpha)), e_slow the flicker, rate random walk, drift and
+//   warm-up of gyro_model.h in deg/h. The bracket is skipped when every term in it is off,
+//   so a plant without them computes exactly the legacy y.
+// Instrument time t (seconds): with settle_clks = 0 it is cycles x seconds_per_clk. With
+//   settle_clks > 0 (the host's map): t runs at seconds_per_clk (window_s per window's
+//   clocks) while the table rests; it stands still during a move, which counts as index_s
+//   in all (t_stop = t at the move's start + index_s); the settle_clks clocks after the
+//   stop span settle_s (t = t_stop + k settle_s / settle_clks); then seconds_per_clk again.
 //
 // SPI ADC (adc = kSpi; 24 bits, two's complement, MSB first, SPI mode 1: CPOL = 0,
 // CPHA = 1): a conversion completes every adc_period_clks clocks, at cycles k *
@@ -43,6 +64,8 @@
 #include <cstdint>
 #include <random>
 
+#include "gyro_model.h"
+
 namespace nsfpga {
 
 enum class AdcKind { kSpi, kSigmaDelta };
@@ -52,7 +75,7 @@ struct PlantConfig {
     double latitude_deg = 45.0;
     double amplitude_v = -1.0;       // < 0: 3.23 V * cos(latitude) / cos(45 deg)
     double bias_v = 0.1;             // R
-    double drift_uv_s = 0.0;
+    double drift_uv_s = 0.0;         // legacy linear drift, uV per instrument second
     double noise_mv = 2.1;           // sigma of one real 0.5 s window mean
     uint64_t seed = 1;
     AdcKind adc = AdcKind::kSpi;
@@ -63,7 +86,31 @@ struct PlantConfig {
     double step_error_counts = 0.3;
     int clks_per_count = 4;
     double start_count = 0.0;
-    double seconds_per_clk = 1.0e-4; // time compression, given by the host
+    double seconds_per_clk = 1.0e-4; // instrument seconds per clock at rest, given by the host
+    // instrument-time map (settle_clks = 0: none, t = cycles x seconds_per_clk)
+    int settle_clks = 0;             // clocks from a stop that span settle_s
+    double index_s = 0.2;            // a move, in instrument seconds
+    double settle_s = 2.5;
+    int stop_quiet_clks = 32;        // clocks without a step edge or motion that end a move
+    // gyro error terms (deg/h unless said; 0: off), gyro_model.h
+    double scale_v_per_deg_h = 0.30369586440267216;  // the paper scenario's
+    double bias_instability_deg_h = 0.0;
+    double flicker_t_min_s = 0.05;
+    double flicker_t_max_s = 1.0e7;
+    double rrw_deg_h_rt_h = 0.0;
+    double drift_deg_h_per_h = 0.0;
+    double warmup_deg_h = 0.0;
+    double warmup_tau_s = 0.0;
+    double ring_deg_h = 0.0;
+    double ring_hz = 0.0;
+    double ring_tau_s = 0.0;
+    // turntable and encoder errors
+    double index_error_arcsec = 0.0;    // 1 sigma, each stop
+    double axis_tilt_arcsec = 0.0;
+    double axis_tilt_dir_deg = 0.0;     // alpha, in the encoder frame
+    double eccentricity_arcsec = 0.0;
+    double eccentricity_dir_deg = 0.0;  // delta, in the encoder frame
+    bool log_stops = false;             // one stderr line per stop (Plant::clock)
     double adc_fs_v = 10.0;
     int64_t cpr = 460800;
     int adc_bits = 24;               // DW of the core
@@ -120,10 +167,18 @@ public:
     double sd_input() const { return sd_x_; }    // SD: the last modulator input x
     double amplitude_v() const { return amplitude_v_; }
     uint64_t steps() const { return steps_; }
+    double time_s() const { return t_; }          // instrument time of this clock
+    uint64_t stops() const { return stops_; }
+    double encoder_reading_counts() const;        // r = theta + e(theta), in counts
 
 private:
+    enum class Phase { kRest, kMove, kSettle };
+
+    double reading_at(double angle_counts) const;
     void update_encoder();
-    double gyro_v() const;
+    void advance_time(bool stepped, bool moved);
+    void end_move();
+    double gyro_v();
     void convert();
     void spi_clock(const CoreOutputs& in);
     void sd_clock(const CoreOutputs& in);
@@ -138,8 +193,30 @@ private:
     uint32_t mask_;                  // DW ones
     double max_rate_;                // counts per clock
     int drdy_gap_;
-    std::mt19937_64 rng_;
+    std::mt19937_64 rng_;            // the legacy stream: white noise, stepper error
     std::normal_distribution<double> normal_{0.0, 1.0};
+
+    // gyro and turntable error terms
+    bool extra_on_;                  // any term of the bracket in y (plant.h header)
+    GyroErrors errors_;
+    Gauss index_gauss_;
+    double index_sigma_counts_;
+    double tilt_v_;
+    double tilt_dir_rad_;
+    double ecc_counts_;
+    double ecc_dir_rad_;
+
+    // instrument time
+    Phase motion_ = Phase::kRest;    // rest, move or settle (the time map)
+    double t_ = 0.0;
+    double t_rest0_ = 0.0;           // t where the current rest began
+    uint64_t rest_k_ = 0;            // clocks since then
+    double t_move_start_ = 0.0;
+    double t_stop_ = 0.0;            // t of the last stop
+    uint64_t settle_k_ = 0;          // clocks since the last stop
+    int quiet_ = 0;                  // clocks without a step edge or motion in a move
+    uint64_t stops_ = 0;
+    double stepper_counts_ = 0.0;    // where the stepper put the table at the last stop
 
     uint64_t cycle_ = 0;
     uint64_t steps_ = 0;

@@ -65,7 +65,7 @@ const char kUsage[] =
     "  --latitude-deg X       latitude, -90 < X < 90 (default 45)\n"
     "  --amplitude-v X        gyro amplitude (default 3.23 V * cos(lat) / cos(45 deg))\n"
     "  --bias-v X             gyro bias R (default 0.1)\n"
-    "  --drift-uv-s X         linear drift, uV per simulated second (default 0)\n"
+    "  --drift-uv-s X         linear drift, uV per instrument second (default 0)\n"
     "  --noise-mv X           noise sigma of one real 0.5 s window mean (default 2.1)\n"
     "  --seed N               random seed (default 1)\n"
     "  --adc spi|sd           gyro ADC: SPI ADC or sigma-delta modulator (default: the one\n"
@@ -77,7 +77,35 @@ const char kUsage[] =
     "  --step-error-counts X  sigma of the indexing error per step (default 0.3)\n"
     "  --clks-per-count N     the table moves at most 1 count per N clocks (default 4)\n"
     "  --start-count X        initial table angle in counts (default 0)\n"
-    "  --seconds-per-clk X    simulated instrument seconds per clock (default 1e-4)\n"
+    "  --seconds-per-clk X    instrument seconds per clock (at rest with --settle-clks;\n"
+    "                         default 1e-4)\n"
+    "instrument-time map (docs/scenarios.md):\n"
+    "  --settle-clks N        clocks from each stop that span --settle-s; 0: no map, time\n"
+    "                         runs uniformly at --seconds-per-clk (default 0)\n"
+    "  --index-s X            a move, instrument seconds (default 0.2)\n"
+    "  --settle-s X           instrument seconds of the --settle-clks clocks (default 2.5)\n"
+    "  --stop-quiet-clks N    clocks without a step edge or motion that end a move (default 32)\n"
+    "gyro error terms (0: off; rates in deg/h, times in instrument seconds):\n"
+    "  --scale-v-per-deg-h X  output volts per deg/h of the terms below and the tilt\n"
+    "                         (default 0.30369586440267216, the paper scenario's)\n"
+    "  --bias-instability-deg-h X   flicker, Allan floor 0.664 X (default 0)\n"
+    "  --flicker-tmin-s X     shortest Gauss-Markov time constant (default 0.05)\n"
+    "  --flicker-tmax-s X     longest (default 1e7)\n"
+    "  --rrw-deg-h-rt-h X     rate random walk, deg/h/sqrt(h) (default 0)\n"
+    "  --drift-deg-h-per-h X  linear bias drift (default 0)\n"
+    "  --warmup-deg-h X       warm-up X exp(-t / tau) from power-on (default 0)\n"
+    "  --warmup-tau-s X       its time constant, > 0 when --warmup-deg-h is not 0\n"
+    "  --ring-deg-h X         ringing X exp(-ts / tau) sin(2 pi f ts) after each stop\n"
+    "  --ring-hz X            its frequency f (default 0)\n"
+    "  --ring-tau-s X         its decay time tau, > 0 when --ring-deg-h is not 0\n"
+    "turntable and encoder errors:\n"
+    "  --index-error-arcsec X     1 sigma, where each stop comes to rest (default 0)\n"
+    "  --axis-tilt-arcsec X       rotation axis from the vertical (default 0)\n"
+    "  --axis-tilt-dir-deg X      toward the encoder angle X (default 0)\n"
+    "  --eccentricity-arcsec X    encoder reads theta + X [sin(theta - d) + sin d] (default 0)\n"
+    "  --eccentricity-dir-deg X   d (default 0)\n"
+    "  --log-stops            print one line per stop to stderr:\n"
+    "                         S stop cycle t_stop_s stepper_counts true_counts reading_counts\n"
     "  --adc-fs-v X           ADC full scale in volts (default 10)\n"
     "  --cpr N                encoder counts per revolution (default 460800)\n"
     "  --max-cycles N         exit after N clocks (default: no limit)\n"
@@ -125,6 +153,12 @@ uint64_t to_u64(const std::string& name, const char* s) {
 
 void require(bool ok, const std::string& msg) {
     if (!ok) bad(msg);
+}
+
+double nonneg(const std::string& name, const char* s) {
+    const double v = to_double(name, s);
+    require(v >= 0.0, "--" + name + " must be >= 0");
+    return v;
 }
 
 Options parse(int argc, char** argv) {
@@ -205,6 +239,52 @@ Options parse(int argc, char** argv) {
         } else if (name == "seconds-per-clk") {
             p.seconds_per_clk = to_double(name, val());
             require(p.seconds_per_clk > 0.0, "--seconds-per-clk must be > 0");
+        } else if (name == "settle-clks") {
+            p.settle_clks = static_cast<int>(to_int(name, val(), 0, 1 << 30));
+        } else if (name == "index-s") {
+            p.index_s = nonneg(name, val());
+        } else if (name == "settle-s") {
+            p.settle_s = nonneg(name, val());
+        } else if (name == "stop-quiet-clks") {
+            p.stop_quiet_clks = static_cast<int>(to_int(name, val(), 1, 1 << 30));
+        } else if (name == "scale-v-per-deg-h") {
+            p.scale_v_per_deg_h = to_double(name, val());
+            require(p.scale_v_per_deg_h > 0.0, "--scale-v-per-deg-h must be > 0");
+        } else if (name == "bias-instability-deg-h") {
+            p.bias_instability_deg_h = nonneg(name, val());
+        } else if (name == "flicker-tmin-s") {
+            p.flicker_t_min_s = to_double(name, val());
+            require(p.flicker_t_min_s > 0.0, "--flicker-tmin-s must be > 0");
+        } else if (name == "flicker-tmax-s") {
+            p.flicker_t_max_s = to_double(name, val());
+            require(p.flicker_t_max_s > 0.0, "--flicker-tmax-s must be > 0");
+        } else if (name == "rrw-deg-h-rt-h") {
+            p.rrw_deg_h_rt_h = nonneg(name, val());
+        } else if (name == "drift-deg-h-per-h") {
+            p.drift_deg_h_per_h = to_double(name, val());
+        } else if (name == "warmup-deg-h") {
+            p.warmup_deg_h = to_double(name, val());
+        } else if (name == "warmup-tau-s") {
+            p.warmup_tau_s = nonneg(name, val());
+        } else if (name == "ring-deg-h") {
+            p.ring_deg_h = nonneg(name, val());
+        } else if (name == "ring-hz") {
+            p.ring_hz = nonneg(name, val());
+        } else if (name == "ring-tau-s") {
+            p.ring_tau_s = nonneg(name, val());
+        } else if (name == "index-error-arcsec") {
+            p.index_error_arcsec = nonneg(name, val());
+        } else if (name == "axis-tilt-arcsec") {
+            p.axis_tilt_arcsec = nonneg(name, val());
+        } else if (name == "axis-tilt-dir-deg") {
+            p.axis_tilt_dir_deg = to_double(name, val());
+        } else if (name == "eccentricity-arcsec") {
+            p.eccentricity_arcsec = nonneg(name, val());
+        } else if (name == "eccentricity-dir-deg") {
+            p.eccentricity_dir_deg = to_double(name, val());
+        } else if (name == "log-stops") {
+            flag();
+            p.log_stops = true;
         } else if (name == "adc-fs-v") {
             p.adc_fs_v = to_double(name, val());
             require(p.adc_fs_v > 0.0, "--adc-fs-v must be > 0");
@@ -220,6 +300,12 @@ Options parse(int argc, char** argv) {
         }
     }
     if (!amplitude_given) p.amplitude_v = nsfpga::default_amplitude_v(p.latitude_deg);
+    require(p.warmup_deg_h == 0.0 || p.warmup_tau_s > 0.0,
+            "--warmup-tau-s must be > 0 when --warmup-deg-h is not 0");
+    require(p.ring_deg_h == 0.0 || p.ring_tau_s > 0.0,
+            "--ring-tau-s must be > 0 when --ring-deg-h is not 0");
+    require(p.flicker_t_min_s < p.flicker_t_max_s,
+            "--flicker-tmin-s must be below --flicker-tmax-s");
     p.adc_bits = NSFPGA_DW;
     return o;
 }
@@ -283,6 +369,27 @@ void print_startup(const std::string& pty, const Options& o) {
     add("clks_per_count", std::to_string(p.clks_per_count));
     add("start_count", num(p.start_count));
     add("seconds_per_clk", num(p.seconds_per_clk));
+    add("settle_clks", std::to_string(p.settle_clks));
+    add("index_s", num(p.index_s));
+    add("settle_s", num(p.settle_s));
+    add("stop_quiet_clks", std::to_string(p.stop_quiet_clks));
+    add("earth_rate_deg_h", num(nsfpga::earth_rate_deg_h()));
+    add("scale_v_per_deg_h", num(p.scale_v_per_deg_h));
+    add("bias_instability_deg_h", num(p.bias_instability_deg_h));
+    add("flicker_tmin_s", num(p.flicker_t_min_s));
+    add("flicker_tmax_s", num(p.flicker_t_max_s));
+    add("rrw_deg_h_rt_h", num(p.rrw_deg_h_rt_h));
+    add("drift_deg_h_per_h", num(p.drift_deg_h_per_h));
+    add("warmup_deg_h", num(p.warmup_deg_h));
+    add("warmup_tau_s", num(p.warmup_tau_s));
+    add("ring_deg_h", num(p.ring_deg_h));
+    add("ring_hz", num(p.ring_hz));
+    add("ring_tau_s", num(p.ring_tau_s));
+    add("index_error_arcsec", num(p.index_error_arcsec));
+    add("axis_tilt_arcsec", num(p.axis_tilt_arcsec));
+    add("axis_tilt_dir_deg", num(p.axis_tilt_dir_deg));
+    add("eccentricity_arcsec", num(p.eccentricity_arcsec));
+    add("eccentricity_dir_deg", num(p.eccentricity_dir_deg));
     std::printf("{\"pty\": %s, \"truth\": {%s}}\n", json_string(pty).c_str(), t.c_str());
     std::fflush(stdout);
 }

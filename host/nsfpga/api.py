@@ -47,13 +47,14 @@ from nsfpga.options import (
     SimOptions,
     check_method,
 )
+from nsfpga.sim.scenario import Scenario, ScenarioInfo, list_scenarios, load_scenario
 
 Progress = Callable[[str], None]
 
 __all__ = [
-    "BpOptions", "Connection", "FitResult", "Instrument", "SeekInterrupted", "SeekPlan",
-    "SeekResult", "SimOptions", "TrainedNetwork", "fit_records", "load_records",
-    "read_weights", "train_network",
+    "BpOptions", "Connection", "FitResult", "Instrument", "Scenario", "ScenarioInfo",
+    "SeekInterrupted", "SeekPlan", "SeekResult", "SimOptions", "TrainedNetwork", "fit_records",
+    "list_scenarios", "load_records", "load_scenario", "read_weights", "train_network",
 ]
 
 
@@ -142,7 +143,8 @@ class Instrument:
     def open(cls, port: str | None = None, *, baud: int = DEFAULT_BAUD,
              sim: SimOptions | None = None, progress: Progress | None = None) -> Instrument:
         """Open the instrument on ``port``; without a port, build (once) and start the
-        simulated instrument with ``sim`` (default :class:`SimOptions`)."""
+        simulated instrument with ``sim`` (default :class:`SimOptions`: the ``paper``
+        scenario)."""
         return cls.connect(Connection(port=port, baud=baud), sim=sim, progress=progress)
 
     @classmethod
@@ -159,10 +161,8 @@ class Instrument:
             from nsfpga.sim.instrument import SimProfile, SimulatedInstrument
 
             opts = sim or SimOptions()
-            instrument = SimulatedInstrument(
-                SimProfile(adc_frontend=opts.adc), heading_deg=opts.heading_deg,
-                latitude_deg=opts.latitude_deg, seed=opts.seed, noise_mv=opts.noise_mv,
-                progress=say)
+            instrument = SimulatedInstrument.from_scenario(
+                opts.world(), SimProfile(adc_frontend=opts.adc), progress=say)
             closers.append(instrument)
             instrument.start()
             link = open_port(instrument.port, connection.baud)
@@ -189,8 +189,8 @@ class Instrument:
 
     @property
     def truth(self) -> dict[str, Any]:
-        """What the simulated instrument simulates (heading_deg, amplitude_v, ...); {} for a
-        real instrument."""
+        """What the simulated instrument simulates (heading_deg, amplitude_v, ..., and the
+        scenario's name); {} for a real instrument."""
         return dict(self._truth)
 
     def identify(self) -> DeviceInfo:
@@ -230,6 +230,8 @@ class Instrument:
                                 "window_samples": timing.window_samples}
         if self._truth:
             meta["truth_heading_deg"] = self._truth.get("heading_deg")
+            if self._truth.get("scenario") is not None:
+                meta["scenario"] = self._truth["scenario"]
         writer = RecordWriter(self.source, cpr=info.cpr, adc_fs_v=info.adc_fs_v,
                               adc_bits=info.sample_width, folder=save, meta=meta)
         say(f"seek: {plan.positions} positions, records -> {writer.path}")
@@ -278,6 +280,8 @@ class Instrument:
                       complete=result.complete, positions=len(recs))
         if result.truth:
             report["truth_heading_deg"] = result.truth.get("heading_deg")
+            if result.truth.get("scenario") is not None:
+                report["scenario"] = result.truth["scenario"]
             report["error_arcsec"] = wrap_deg_diff(report["heading_deg"],
                                                    result.truth["heading_deg"]) * 3600.0
         result.report, result.fit, result.network = report, fit, net

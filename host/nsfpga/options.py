@@ -2,7 +2,8 @@
 """The options of the API as small typed dataclasses, each checked when it is made.
 
 :class:`Connection` says where the instrument is, :class:`SimOptions` what the simulated
-instrument simulates, :class:`SeekPlan` what a seek does (positions and timing), and
+instrument simulates (a scenario and overrides of it), :class:`SeekPlan` what a seek does
+(positions and timing), and
 :class:`BpOptions` how the BP network is trained. A bad value raises :class:`OptionError`
 (an :class:`~nsfpga.errors.InputError`) that names the field, so the CLI can name its flag.
 """
@@ -11,9 +12,14 @@ from __future__ import annotations
 
 import math
 import numbers
+import os
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from nsfpga.errors import InputError
+
+if TYPE_CHECKING:
+    from nsfpga.sim.scenario import Scenario
 
 DEFAULT_BAUD = 115_200
 MIN_POSITIONS = 4
@@ -73,25 +79,54 @@ class Connection:
 
 @dataclass(frozen=True)
 class SimOptions:
-    """The simulated instrument's gyro and site (today's ideal world: white noise)."""
+    """The simulated instrument: a scenario (docs/scenarios.md) and overrides of it.
 
-    heading_deg: float = 194.9167  # the paper's seeks, 194 deg 55'
-    latitude_deg: float = 45.0
-    seed: int = 1
-    noise_mv: float = 2.1  # noise of each position's window mean, 1 sigma
+    ``scenario`` is a shipped name (``paper``, ``nav-fog``, ...; ``nsfpga scenarios``
+    lists them), the path of a TOML file, or a :class:`~nsfpga.sim.scenario.Scenario`.
+    Every other field left None takes the scenario's value; one that is given overrides
+    it: ``heading_deg`` and ``latitude_deg`` its [site], ``seed`` its [gyro] seed,
+    ``noise_mv`` (the white noise of one window mean, mV, 1 sigma) its [gyro] ARW. The
+    paper scenario's values are 194.9167, 45, 1 and 2.1, today's defaults, so
+    ``SimOptions(heading_deg=87.3)`` is the simulated instrument it always was.
+    """
+
+    heading_deg: float | None = None
+    latitude_deg: float | None = None
+    seed: int | None = None
+    noise_mv: float | None = None
     adc: str = "spi"  # the core's ADC front end: "spi" or "sd" (sigma-delta + CIC)
+    scenario: str | os.PathLike[str] | Scenario = "paper"
 
     def __post_init__(self) -> None:
-        _number("heading_deg", self.heading_deg)
-        if not -90.0 < _number("latitude_deg", self.latitude_deg) < 90.0:
+        if self.heading_deg is not None:
+            _number("heading_deg", self.heading_deg)
+        if self.latitude_deg is not None and \
+                not -90.0 < _number("latitude_deg", self.latitude_deg) < 90.0:
             raise OptionError("latitude_deg", "must be strictly between -90 and 90 degrees, "
                               f"got {self.latitude_deg}")
-        if _number("noise_mv", self.noise_mv) < 0.0:
+        if self.noise_mv is not None and _number("noise_mv", self.noise_mv) < 0.0:
             raise OptionError("noise_mv", f"must be >= 0, got {self.noise_mv}")
-        if not 0 <= _whole("seed", self.seed) < 2**64:
+        if self.seed is not None and not 0 <= _whole("seed", self.seed) < 2**64:
             raise OptionError("seed", f"must be >= 0 (and < 2^64), got {self.seed}")
         if self.adc not in SIM_ADCS:
             raise OptionError("adc", f"must be one of {', '.join(SIM_ADCS)}, got {self.adc!r}")
+        self.world()  # a bad scenario is an error here, naming the field
+
+    def world(self) -> Scenario:
+        """The scenario with the overrides applied (what the simulator simulates)."""
+        from nsfpga.sim.scenario import Scenario, load_scenario
+
+        if not isinstance(self.scenario, str | os.PathLike | Scenario):
+            raise OptionError("scenario", "must be a shipped name, a .toml path or a "
+                              f"Scenario, got {self.scenario!r}")
+        try:
+            return load_scenario(self.scenario).with_overrides(
+                heading_deg=self.heading_deg, latitude_deg=self.latitude_deg,
+                seed=self.seed, noise_mv=self.noise_mv)
+        except OptionError:
+            raise
+        except InputError as exc:
+            raise OptionError("scenario", str(exc)) from None
 
 
 @dataclass(frozen=True)

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
-"""The ``nsfpga`` command line: ``nsfpga fit`` (fit a records CSV), ``nsfpga seek`` and
-``nsfpga load-weights``, each a thin layer over :mod:`nsfpga.api`.
+"""The ``nsfpga`` command line: ``nsfpga fit`` (fit a records CSV), ``nsfpga seek``,
+``nsfpga load-weights`` and ``nsfpga scenarios``, each a thin layer over :mod:`nsfpga.api`.
 
 The parsed options become the API's dataclasses here (:func:`seek_options`,
 :func:`bp_options`), with a bad value reported under its flag's name. Every nsfpga error is
@@ -23,12 +23,14 @@ from nsfpga.cli.characterise import cmd_allan
 from nsfpga.cli.parser import PROG, build_parser
 from nsfpga.errors import InputError, NsfpgaError
 from nsfpga.options import BpOptions, Connection, OptionError, SeekPlan, SimOptions
+from nsfpga.sim.scenario import DEFAULT_SCENARIO
 
 T = TypeVar("T")
 
 _CONNECTION_FLAGS = {"port": "--port", "baud": "--baud"}
 _SIM_FLAGS = {"heading_deg": "--sim-heading", "latitude_deg": "--sim-latitude",
-              "seed": "--sim-seed", "noise_mv": "--sim-noise-mv", "adc": "--sim-adc"}
+              "seed": "--sim-seed", "noise_mv": "--sim-noise-mv", "adc": "--sim-adc",
+              "scenario": "--scenario"}
 _PLAN_FLAGS = {"positions": "--positions", "timing": "--timing", "settle_s": "--settle-s",
                "window_samples": "--window-samples", "step_half_us": "--step-half-us",
                "index_timeout_s": "--index-timeout-s"}
@@ -72,12 +74,22 @@ def _check_bp_outputs(args: argparse.Namespace) -> None:
     _flagged(_BP_FLAGS, lambda: check_outputs(args.method, args.weights_out))
 
 
+def sim_options(args: argparse.Namespace) -> SimOptions:
+    """The simulated instrument's options: the scenario (--scenario, default paper) and the
+    --sim-* flags that were given on the command line (their defaults are None, so a flag
+    not given leaves the scenario's value)."""
+    return _flagged(_SIM_FLAGS, lambda: SimOptions(
+        heading_deg=getattr(args, "sim_heading", None),
+        latitude_deg=getattr(args, "sim_latitude", None),
+        seed=getattr(args, "sim_seed", None), noise_mv=getattr(args, "sim_noise_mv", None),
+        adc=getattr(args, "sim_adc", "spi"),
+        scenario=args.scenario if args.scenario is not None else DEFAULT_SCENARIO))
+
+
 def seek_options(args: argparse.Namespace) -> SeekCommand:
     """The seek's dataclasses from the parsed options (InputError naming the flag)."""
     conn = connection(args)
-    sim = _flagged(_SIM_FLAGS, lambda: SimOptions(
-        heading_deg=args.sim_heading, latitude_deg=args.sim_latitude, seed=args.sim_seed,
-        noise_mv=args.sim_noise_mv, adc=args.sim_adc))
+    sim = sim_options(args)
     plan = _flagged(_PLAN_FLAGS, lambda: SeekPlan(
         positions=args.positions, timing=args.timing, settle_s=args.settle_s,
         window_samples=args.window_samples, step_half_us=args.step_half_us,
@@ -154,8 +166,9 @@ def _cmd_load_weights(args: argparse.Namespace) -> int:
     from nsfpga import api
 
     conn = connection(args)
+    sim = sim_options(args)
     weights = api.read_weights(args.file)
-    with api.Instrument.connect(conn, progress=_say) as inst:
+    with api.Instrument.connect(conn, sim=sim, progress=_say) as inst:
         try:
             q = inst.load_network(weights)
         except InputError as exc:
@@ -174,9 +187,25 @@ def _cmd_load_weights(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_scenarios(args: argparse.Namespace) -> int:
+    from nsfpga import api
+
+    found = api.list_scenarios()
+    if args.json:
+        print(json.dumps([{"name": s.name, "description": s.description, "file": str(s.file)}
+                          for s in found], indent=2))
+        return 0
+    width = max(len(s.name) for s in found)
+    for s in found:
+        print(f"{s.name:<{width}}  {s.description}")
+    print(f"\n(files in {found[0].file.parent}; --scenario NAME or --scenario FILE.toml)")
+    return 0
+
+
 COMMANDS: dict[str, Callable[[argparse.Namespace], int]] = {
     "fit": _cmd_fit, "seek": _cmd_seek, "load-weights": _cmd_load_weights,
     "allan": cmd_allan,
+    "scenarios": _cmd_scenarios,
 }
 
 

@@ -22,12 +22,12 @@ from nsfpga.options import (
     MIN_POSITIONS,
     TRAINERS,
     SeekPlan,
-    SimOptions,
 )
+from nsfpga.sim.scenario import DEFAULT_SCENARIO, paper
 
 PROG = "nsfpga"
 _PLAN = SeekPlan()
-_SIM = SimOptions()
+_PAPER = paper()
 
 _DESCRIPTION = """\
 nsfpga: host tool of the FPGA multi-position gyro north finder.
@@ -48,6 +48,8 @@ commands:
          instrument's network block (or the simulated instrument's)
   allan  the Allan deviation of a static recording and its fitted noise terms (ARW, bias
          instability, rate random walk, drift)
+  scenarios
+         list the shipped scenarios of the simulated instrument (docs/scenarios.md)
 
 Exit status: 0 success, 1 instrument/device error or a BP network that cannot be fitted
 or quantised on the data (the LS result is still printed, with bp_error), 2 bad input or
@@ -74,8 +76,10 @@ heading the FPGA computed on chip and the host's float64 evaluation of the same 
 
 With --port the seek runs on the instrument behind that serial port (a device such as
 /dev/ttyUSB0, a pseudo-terminal, or socket://HOST:PORT). Without --port it runs on the
-simulated instrument (the Verilated FPGA with a plant model), whose gyro is set by the
---sim-* options and whose true heading is reported with the error.
+simulated instrument (the Verilated FPGA with a plant model), whose world is a scenario
+(--scenario, default 'paper'; 'nsfpga scenarios' lists the shipped ones), whose --sim-*
+options override that scenario's values when given, and whose true heading and scenario
+are reported with the error.
 
 Records go to --save DIR (default {{records_dir}})
 as seek-YYYYmmdd-HHMMSS-<source>.csv.
@@ -92,6 +96,14 @@ core's formats are read from the device and compared; only then are the weights 
 (Device.load_weights). A refused file writes nothing. Without --port the weights are
 loaded into the simulated instrument, as a check.
 Exit status: 0 loaded, 2 bad file, 1 device failure.
+"""
+
+
+_SCENARIOS_DESCRIPTION = """\
+List the scenarios shipped with nsfpga: the simulated instrument's worlds (site, gyro,
+turntable, encoder), each a TOML file that '--scenario NAME' selects. Write your own from
+one of them ('--scenario FILE.toml'); docs/scenarios.md has every key, its unit and range,
+the models and their signs.
 """
 
 
@@ -238,36 +250,39 @@ def build_parser() -> argparse.ArgumentParser:
         help="folder for the records CSV (created if needed); default: the user data folder "
         "shown above",
     )
+    _add_scenario_option(seek)
     seek.add_argument(
         "--sim-heading",
         type=_finite_float,
-        default=_SIM.heading_deg,
+        default=None,
         metavar="DEG",
-        help="simulated instrument: true heading, degrees (default: %(default)s, the "
-        "paper's seeks, 194 deg 55')",
+        help="simulated instrument: true heading, degrees (default: the scenario's; paper: "
+        f"{_PAPER.site.heading_deg}, the paper's seeks, 194 deg 55')",
     )
     seek.add_argument(
         "--sim-latitude",
         type=_finite_float,
-        default=_SIM.latitude_deg,
+        default=None,
         metavar="DEG",
         help="simulated instrument: latitude, degrees in (-90, 90); sets the north Earth "
-        "rate Omega cos(latitude) (default: %(default)s)",
+        f"rate Omega cos(latitude) (default: the scenario's; paper: {_PAPER.site.latitude_deg})",
     )
     seek.add_argument(
         "--sim-seed",
         type=int,
-        default=_SIM.seed,
+        default=None,
         metavar="N",
-        help="simulated instrument: random seed of the gyro noise, >= 0 (default: %(default)s)",
+        help="simulated instrument: random seed of the gyro noise and every other random "
+        f"term, >= 0 (default: the scenario's; paper: {_PAPER.gyro.seed})",
     )
     seek.add_argument(
         "--sim-noise-mv",
         type=_finite_float,
-        default=_SIM.noise_mv,
+        default=None,
         metavar="MV",
-        help="simulated instrument: gyro noise of each position's window mean, mV, 1 sigma, "
-        ">= 0 (default: %(default)s)",
+        help="simulated instrument: white gyro noise of each position's window mean, mV, 1 "
+        "sigma, >= 0; replaces the scenario's angle random walk (default: the scenario's; "
+        f"paper: {_PAPER.noise_mv:g})",
     )
     seek.add_argument(
         "--sim-adc",
@@ -337,9 +352,30 @@ def build_parser() -> argparse.ArgumentParser:
                     help="serial line rate, bit/s, 8N1 (default: %(default)s)")
     lw.add_argument("--json", action="store_true",
                     help="print the result as one JSON object instead of text")
+    _add_scenario_option(lw)
     lw.set_defaults(command="load-weights")
 
     from nsfpga.cli.characterise import add_allan
 
     add_allan(sub, _Formatter)
+    sc = sub.add_parser(
+        "scenarios",
+        help="list the shipped scenarios of the simulated instrument",
+        description=_SCENARIOS_DESCRIPTION,
+        formatter_class=_Formatter,
+    )
+    sc.add_argument("--json", action="store_true",
+                    help="print a JSON list of {name, description, file} instead of text")
+    sc.set_defaults(command="scenarios")
     return parser
+
+
+def _add_scenario_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--scenario",
+        default=None,
+        metavar="FILE.toml|NAME",
+        help="simulated instrument: its world, a shipped scenario's name ('nsfpga scenarios' "
+        "lists them) or a TOML file (docs/scenarios.md has every key); keys a file leaves "
+        f"out take the paper scenario's values (default: {DEFAULT_SCENARIO}, today's world)",
+    )

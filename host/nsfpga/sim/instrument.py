@@ -5,7 +5,9 @@ The plant (``sim/``) models the turntable, encoder, gyro and ADC (an SPI ADC or 
 sigma-delta modulator, :attr:`SimProfile.adc_frontend`) around ``nsfpga_top`` and puts
 the core's UART on a pseudo-terminal, so the host reaches it through the same serial code
 path as a real instrument. Time is compressed: :class:`SimProfile` holds the compressed
-timing in one place.
+timing in one place. :meth:`SimulatedInstrument.from_scenario` builds the instrument of a
+scenario (:mod:`nsfpga.sim.scenario`), with the plant's instrument-time map that gives
+each move, settle and window its scenario duration (docs/scenarios.md).
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ from typing import IO, Any
 
 from nsfpga.errors import DeviceError, InputError
 from nsfpga.sim.build import Progress, cached_build, repo_root, tail, verilator_root
+from nsfpga.sim.scenario import Scenario, load_scenario
 
 PAPER_SECONDS_PER_POSITION = 3.0  # the paper: indexing, settling and a 0.5 s window
 PAPER_POSITIONS = 90
@@ -77,6 +80,11 @@ class SimProfile:
             raise InputError(
                 f"SimProfile: a step period of 2 x {self.step_half_clks} clocks is shorter than "
                 f"the table's {self.counts_per_step} counts x {self.clks_per_count} clocks")
+        if self.stop_quiet_clks >= self.stable_clks + self.settle_clks:
+            raise InputError(
+                f"SimProfile: the plant's end of a move ({self.stop_quiet_clks} quiet clocks) "
+                f"must come within the core's stability wait and settling "
+                f"({self.stable_clks} + {self.settle_clks} clocks)")
 
     @property
     def step_period_clks(self) -> int:
@@ -118,8 +126,26 @@ class SimProfile:
         return positions * self.clocks_per_position(positions, cpr)
 
     @property
+    def map_settle_clks(self) -> int:
+        """Clocks from a stop (the table's last motion) until the core starts its window:
+        the stability wait and the settling, which the plant's time map spans with a
+        scenario's settle_s."""
+        return self.stable_clks + self.settle_clks
+
+    @property
+    def stop_quiet_clks(self) -> int:
+        """Clocks without a step pulse or table motion after which the plant takes a move
+        as ended: longer than the table's rest between two pulses of a move, and no longer
+        than half the core's stability wait (so an indexing error's creep comes before
+        the core is in position)."""
+        gap = self.step_period_clks - self.counts_per_step * self.clks_per_count
+        return max(gap + 2 * self.clks_per_count, self.stable_clks // 2)
+
+    @property
     def seconds_per_clk(self) -> float:
-        """Instrument seconds per simulated clock: a paper position (90 of them) lasts 3 s."""
+        """Uniform compression (a plant without the time map, :class:`SimulatedInstrument`
+        made directly): instrument seconds per clock such that a paper position (90 of
+        them) lasts 3 s."""
         return PAPER_SECONDS_PER_POSITION / self.clocks_per_position(PAPER_POSITIONS, DEFAULT_CPR)
 
     def build_parameters(self) -> dict[str, int]:
@@ -271,6 +297,7 @@ class SimulatedInstrument:
                  binary: Path | str | None = None, root: Path | None = None,
                  progress: Progress | None = None, startup_timeout_s: float = 30.0) -> None:
         self.profile = profile or SimProfile()
+        self.scenario: Scenario | None = None  # set by from_scenario
         heading_deg = _finite("heading_deg", heading_deg)
         latitude_deg = _finite("latitude_deg", latitude_deg)
         if not -90.0 < latitude_deg < 90.0:
@@ -322,6 +349,38 @@ class SimulatedInstrument:
         self._truth: dict[str, Any] = {}
         self._final_stderr = ""
 
+    @classmethod
+    def from_scenario(cls, scenario: Scenario | str | os.PathLike[str] = "paper",
+                      profile: SimProfile | None = None, *, extra_args: Sequence[str] = (),
+                      **kwargs: Any) -> SimulatedInstrument:
+        """The simulated instrument of a scenario (a :class:`Scenario`, a shipped name or a
+        TOML path; apply overrides with :meth:`Scenario.with_overrides` first).
+
+        The plant gets the scenario's heading, latitude, seed, bias, amplitude and white
+        noise (as the historic options, so the paper scenario's records are those of
+        before), every other term, and the instrument-time map of ``profile``: a move
+        counts as index_s, the stability wait and settling after a stop as settle_s, a
+        window's clocks as window_s. ``kwargs`` go to the constructor (binary, root,
+        progress, start_count, step_error_counts, ...)."""
+        world = load_scenario(scenario)
+        profile = profile or SimProfile()
+        for name in ("heading_deg", "latitude_deg", "seed", "noise_mv", "bias_v",
+                     "amplitude_v", "seconds_per_clk", "drift_uv_s"):
+            if name in kwargs:
+                raise InputError(f"from_scenario: {name} comes from the scenario "
+                                 "(Scenario.with_overrides changes it)")
+        args = world.plant_args(settle_clks=profile.map_settle_clks,
+                                window_clks=profile.window_clks,
+                                stop_quiet_clks=profile.stop_quiet_clks)
+        inst = cls(profile, heading_deg=world.site.heading_deg,
+                   latitude_deg=world.site.latitude_deg, seed=world.gyro.seed,
+                   noise_mv=world.noise_mv, bias_v=world.gyro.bias_v,
+                   amplitude_v=world.amplitude_v,
+                   seconds_per_clk=world.seconds_per_clk(profile.window_clks),
+                   extra_args=[*args, *extra_args], **kwargs)
+        inst.scenario = world
+        return inst
+
     # -- state
     @property
     def port(self) -> str:
@@ -332,7 +391,8 @@ class SimulatedInstrument:
 
     @property
     def truth(self) -> dict[str, Any]:
-        """What the plant simulates: heading_deg, amplitude_v, bias_v, latitude_deg, ..."""
+        """What the plant simulates: heading_deg, amplitude_v, bias_v, latitude_deg, ...
+        (every plant option; ``scenario``: the scenario's name, when made from one)."""
         if self._port is None:
             raise DeviceError("the simulated instrument is not started")
         return dict(self._truth)
@@ -379,6 +439,8 @@ class SimulatedInstrument:
             info = json.loads(line)
             self._port = str(info["pty"])
             self._truth = dict(info["truth"])
+            if self.scenario is not None:
+                self._truth["scenario"] = self.scenario.name
         except (ValueError, KeyError, TypeError) as exc:
             self.close()
             raise DeviceError(f"the simulated instrument printed no valid start-up line: "
