@@ -108,7 +108,7 @@ double ring_rate(double r, double f_hz, double tau_s, double t_since_stop_s);
 struct GyroErrorConfig {
     double bias_instability = 0.0;  // B
     double flicker_t_min_s = 0.05;
-    double flicker_t_max_s = 1.0e6;
+    double flicker_t_max_s = 1.0e7;
     double flicker_ratio = 3.1622776601683795;  // sqrt(10): two processes a decade
     double rrw = 0.0;                // K
     double drift_per_h = 0.0;        // D

@@ -125,14 +125,16 @@ class Instrument:
 
     Use :meth:`open` (as a context manager, or call :meth:`close`). ``device`` is the
     register-level :class:`~nsfpga.driver.device.Device` for anything this class does not
-    wrap; ``info`` what :meth:`identify` read when the instrument was opened.
+    wrap; ``info`` what :meth:`identify` read when the instrument was opened; ``simulator``
+    the :class:`~nsfpga.sim.instrument.SimulatedInstrument` it started (None on a port).
     """
 
     def __init__(self, device: Device, *, source: str, closers: list[Any] | None = None,
                  truth: dict[str, Any] | None = None, progress: Progress | None = None,
-                 sim: SimOptions | None = None) -> None:
+                 sim: SimOptions | None = None, simulator: Any = None) -> None:
         self.device = device
         self.source = source
+        self.simulator = simulator  # the SimulatedInstrument this instrument started, or None
         self._closers = list(closers or [])
         self._truth = dict(truth or {})
         self._progress = progress or _quiet
@@ -168,7 +170,7 @@ class Instrument:
             link = open_port(instrument.port, connection.baud)
             closers.insert(0, link)
             return cls(Device(link), source="sim", closers=closers, truth=instrument.truth,
-                       progress=say, sim=opts)
+                       progress=say, sim=opts, simulator=instrument)
         except BaseException:
             for thing in closers:
                 thing.close()

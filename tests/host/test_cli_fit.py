@@ -235,7 +235,7 @@ def test_help(args: list[str], needle: str) -> None:
 
 def test_help_explains_defaults() -> None:
     text = run("seek", "--help").stdout
-    for default in ("115200", "90", "194.9167", "45.0", "2.1", "(default: 1)"):
+    for default in ("115200", "90", "194.9167", "45.0", "2.1", "paper: 1)", "(default: paper"):
         assert default in text
     assert "fit" in run("--help").stdout
 
@@ -274,7 +274,14 @@ def test_seek_options_become_the_api_dataclasses() -> None:
     parser = cli.build_parser()
     a = seek_options(parser.parse_args(["seek"]))
     assert a.connection == Connection(port=None, baud=115200)
-    assert a.sim == SimOptions(heading_deg=194.9167, latitude_deg=45.0, seed=1, noise_mv=2.1)
+    # no --sim-* flag: nothing overridden, the paper scenario's world (today's defaults)
+    assert a.sim == SimOptions() and a.sim.scenario == "paper"
+    world = a.sim.world()
+    assert (world.site.heading_deg, world.site.latitude_deg, world.gyro.seed,
+            world.noise_mv) == (194.9167, 45.0, 1, 2.1)
+    explicit = SimOptions(heading_deg=194.9167, latitude_deg=45.0, seed=1, noise_mv=2.1).world()
+    assert (explicit.site, explicit.amplitude_v, explicit.noise_mv) == (
+        world.site, world.amplitude_v, world.noise_mv)
     assert a.plan == SeekPlan(positions=90, timing=None, settle_s=2.5, window_samples=500)
     assert a.method == "ls" and a.bp == BpOptions()
     argv = ["seek", "--port", "socket://localhost:1", "--baud", "9600", "--positions", "5",

@@ -80,11 +80,11 @@ class SimProfile:
             raise InputError(
                 f"SimProfile: a step period of 2 x {self.step_half_clks} clocks is shorter than "
                 f"the table's {self.counts_per_step} counts x {self.clks_per_count} clocks")
-        if self.stop_quiet_clks >= self.stable_clks + self.settle_clks:
+        if self.stop_quiet_clks >= self.map_settle_clks:
             raise InputError(
                 f"SimProfile: the plant's end of a move ({self.stop_quiet_clks} quiet clocks) "
-                f"must come within the core's stability wait and settling "
-                f"({self.stable_clks} + {self.settle_clks} clocks)")
+                f"must come within the settling it maps onto settle_s "
+                f"({self.map_settle_clks} clocks)")
 
     @property
     def step_period_clks(self) -> int:
@@ -127,10 +127,13 @@ class SimProfile:
 
     @property
     def map_settle_clks(self) -> int:
-        """Clocks from a stop (the table's last motion) until the core starts its window:
-        the stability wait and the settling, which the plant's time map spans with a
-        scenario's settle_s."""
-        return self.stable_clks + self.settle_clks
+        """Clocks from a stop (the table's last motion) that the plant's time map spans
+        with a scenario's settle_s: the core's stability wait and settling, less one sample
+        period. A window's first sample may be a conversion made up to a read's time (~200
+        clocks) before the core starts the window; ending the settle span a sample period
+        early puts every sample of a window at the window rate, within 40 ms after
+        settle_s (docs/scenarios.md)."""
+        return max(1, self.stable_clks + self.settle_clks - self.sample_period_clks)
 
     @property
     def stop_quiet_clks(self) -> int:
