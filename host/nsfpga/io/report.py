@@ -182,6 +182,8 @@ def text_report(result: Mapping[str, Any]) -> str:
             lines.append(f"error              {_arcsec(err)}{in_sigma}")
         if der["onchip_error_arcsec"] is not None:
             lines.append(f"on-chip error      {_arcsec(der['onchip_error_arcsec'])}")
+    if result.get("scenario"):
+        lines.append(f"scenario           {result['scenario']} (simulated world)")
     if result.get("source") is not None:
         lines.append(f"source             {result['source']}")
     if result.get("records_file"):
