@@ -135,7 +135,7 @@ BAD = [
     ("[gyro]\nscale_v_per_deg_h = 0\n", "[gyro] scale_v_per_deg_h must be > 0"),
     ("[gyro]\nwarmup_deg_h = 1\n", "[gyro] warmup_tau_s must be > 0 when warmup_deg_h"),
     ("[site]\nlatitude_deg = 90\n", "[site] latitude_deg must be < 90"),
-    ("[site]\nheading_deg = 360\n", "[site] heading_deg must be < 360"),
+    ("[turntable]\naxis_tilt_dir_deg = 360\n", "[turntable] axis_tilt_dir_deg must be < 360"),
     ("[site]\nheading_deg = nan\n", "[site] heading_deg must be finite"),
     ("[turntable]\nindex_error_arcsec = -2\n", "[turntable] index_error_arcsec must be >= 0"),
     ("[turntable]\nwindow_s = 0\n", "[turntable] window_s must be > 0"),
@@ -174,7 +174,7 @@ def test_sim_options_override_only_what_is_given(tmp_path: Path) -> None:
     w = SimOptions(heading_deg=87.3, seed=4).world()
     assert (w.site.heading_deg, w.gyro.seed, w.site.latitude_deg, w.noise_mv) == (
         87.3, 4, 45.0, 2.1)
-    assert SimOptions(heading_deg=-10.0).world().site.heading_deg == 350.0
+    assert SimOptions(heading_deg=-10.0).world().site.heading_deg == -10.0  # as before
     nav = SimOptions(scenario="nav-fog").world()
     assert nav == load_scenario("nav-fog")
     over = SimOptions(scenario="nav-fog", latitude_deg=30.0, noise_mv=5.0).world()

@@ -373,7 +373,6 @@ class SimulatedInstrument:
                 raise InputError(f"from_scenario: {name} comes from the scenario "
                                  "(Scenario.with_overrides changes it)")
         args = world.plant_args(settle_clks=profile.map_settle_clks,
-                                window_clks=profile.window_clks,
                                 stop_quiet_clks=profile.stop_quiet_clks)
         inst = cls(profile, heading_deg=world.site.heading_deg,
                    latitude_deg=world.site.latitude_deg, seed=world.gyro.seed,

@@ -125,7 +125,7 @@ _ARCSEC = Key(float, 0.0, 3600.0, unit="arcsec")
 SECTIONS: dict[str, tuple[type, dict[str, Key]]] = {
     "site": (Site, {
         "latitude_deg": Key(float, -90.0, 90.0, lo_open=True, hi_open=True, unit="deg"),
-        "heading_deg": _ANGLE,
+        "heading_deg": Key(float, unit="deg"),  # any finite angle (the truth: mod 360)
     }),
     "gyro": (Gyro, {
         "scale_v_per_deg_h": Key(float, 0.0, 10.0, lo_open=True, unit="V/(deg/h)"),
@@ -228,23 +228,23 @@ class Scenario:
     def with_overrides(self, *, heading_deg: float | None = None,
                        latitude_deg: float | None = None, seed: int | None = None,
                        noise_mv: float | None = None) -> Scenario:
-        """This scenario with the values given (None: keep the scenario's). ``heading_deg``
-        may be any finite angle (wrapped to [0, 360))."""
+        """This scenario with the values given (None: keep the scenario's), as they are (a
+        heading of -10 stays -10, the plant's truth is 350: the historic arithmetic)."""
         site = self.site
         if heading_deg is not None:
-            site = replace(site, heading_deg=float(heading_deg) % 360.0)
+            site = replace(site, heading_deg=float(heading_deg))
         if latitude_deg is not None:
             site = replace(site, latitude_deg=float(latitude_deg))
         gyro = self.gyro if seed is None else replace(self.gyro, seed=int(seed))
         override = self.noise_mv_override if noise_mv is None else float(noise_mv)
         return replace(self, site=site, gyro=gyro, noise_mv_override=override)
 
-    def plant_args(self, *, settle_clks: int, window_clks: int,
-                   stop_quiet_clks: int) -> list[str]:
-        """The plant options of every term but the legacy ones (heading, latitude, seed,
-        noise, bias, amplitude, which SimulatedInstrument passes) and the time map: the
-        ``settle_clks`` clocks after a stop span settle_s, a window's ``window_clks``
-        clocks window_s, a move index_s."""
+    def plant_args(self, *, settle_clks: int, stop_quiet_clks: int) -> list[str]:
+        """The plant options of every term but the historic ones (heading, latitude, seed,
+        noise, bias, amplitude and the rate at rest, :meth:`seconds_per_clk`, which
+        SimulatedInstrument passes) and the time map: the ``settle_clks`` clocks after a
+        stop span settle_s, a move index_s; a move ends after ``stop_quiet_clks`` quiet
+        clocks."""
         g, t, e = self.gyro, self.turntable, self.encoder
         opts: list[tuple[str, float | int]] = [
             ("settle-clks", settle_clks), ("index-s", t.index_s), ("settle-s", t.settle_s),
@@ -262,7 +262,6 @@ class Scenario:
             ("eccentricity-arcsec", e.eccentricity_arcsec),
             ("eccentricity-dir-deg", e.eccentricity_dir_deg),
         ]
-        del window_clks  # the rate at rest goes as --seconds-per-clk (seconds_per_clk)
         return [f"--{k}={v!r}" for k, v in opts]
 
     def seconds_per_clk(self, window_clks: int) -> float:
