@@ -156,7 +156,7 @@ def test_bad_files_are_one_line_errors(tmp_path: Path, text: str, message: str) 
 
 
 def test_unknown_names_and_paths(tmp_path: Path) -> None:
-    with pytest.raises(InputError, match=r"unknown scenario 'moon' \(shipped: paper, "):
+    with pytest.raises(InputError, match=r"^moon: unknown scenario \(shipped: paper, "):
         load_scenario("moon")
     with pytest.raises(InputError, match="no such scenario file"):
         load_scenario(tmp_path / "none.toml")
@@ -206,7 +206,7 @@ def test_cli_scenario_flags(tmp_path: Path, capsys: pytest.CaptureFixture[str]) 
     assert len(err) == 1 and err[0].startswith(f"nsfpga: error: --scenario {bad}: ")
     assert "[turntable] settle_s must be >= 0" in err[0]
     assert cli.main(["seek", "--scenario", "moon"]) == 2
-    assert "unknown scenario 'moon'" in capsys.readouterr().err
+    assert "--scenario moon: unknown scenario" in capsys.readouterr().err
     assert cli.main(["load-weights", "w.json", "--scenario", "moon"]) == 2
     assert "--scenario" in capsys.readouterr().err
 

@@ -36,7 +36,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-allantools = pytest.importorskip("allantools")
+try:
+    import allantools
+except ImportError:  # pragma: no cover - requirements.txt pins it
+    pytest.fail("allantools is not installed: pip install -r requirements.txt", pytrace=False)
 
 ROOT = Path(__file__).resolve().parents[2]
 SIM = ROOT / "sim"

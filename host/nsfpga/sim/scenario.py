@@ -371,7 +371,7 @@ def load_scenario(spec: str | os.PathLike[str] | Scenario) -> Scenario:
         if path.is_file():
             return _load_file(path, text)
         if not Path(text).is_file():
-            raise InputError(f"unknown scenario {text!r} (shipped: "
+            raise InputError(f"{text}: unknown scenario (shipped: "
                              f"{', '.join(shipped_names())}; or the path of a .toml file)")
     path = Path(text)
     if not path.is_file():
