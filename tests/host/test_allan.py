@@ -110,3 +110,19 @@ def test_bad_series(bad: np.ndarray) -> None:
 def test_constant_rate_cannot_be_fitted() -> None:
     with pytest.raises(InputError, match="non-constant"):
         fit(np.full(1000, 3.0), 1.0)
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_uncertainty_over_many_decades(seed: int) -> None:
+    """Long windows make 1/tau .. tau^2 span twenty decades: every reported term still has
+    an uncertainty of the size its scatter has (once a pseudo-inverse dropped it to 1e-28)."""
+    n, tau0 = 20000, 5.0
+    rng = np.random.default_rng(seed)
+    y = white(rng, n, tau0, 0.002) + flicker(n, tau0, 0.003, seed)
+    f = fit(y, tau0)
+    arw = f.terms["arw"]
+    assert arw.value == pytest.approx(0.002, rel=0.05)
+    assert 0.1 * arw.value * math.sqrt(2.0 / n) < arw.uncertainty < 0.05 * arw.value
+    for t in f.terms.values():
+        if t.value is not None:
+            assert t.uncertainty > 1e-3 * t.value, (t.name, t.value, t.uncertainty)

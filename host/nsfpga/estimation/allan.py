@@ -153,7 +153,7 @@ def _nnls_weighted(a: np.ndarray, s: np.ndarray, rel: np.ndarray
                 cov = np.zeros((a.shape[1], a.shape[1]))
                 dof = max(1, sub.shape[0] - len(cols))
                 scale = max(1.0, cost / dof)  # a poor fit widens the uncertainties
-                cov[np.ix_(cols, cols)] = np.linalg.pinv(sub.T @ sub) * scale
+                cov[np.ix_(cols, cols)] = _inverse_normal(sub) * scale
                 best = (cost, p, cov)
     assert best is not None
     return best[1], best[2]
@@ -166,7 +166,17 @@ def _nnls_weighted_all(a: np.ndarray, s: np.ndarray, rel: np.ndarray) -> np.ndar
     p, *_ = np.linalg.lstsq(aw, sw, rcond=None)
     cost = float(np.sum((aw @ p - sw) ** 2))
     scale = max(1.0, cost / max(1, aw.shape[0] - aw.shape[1]))
-    return np.linalg.pinv(aw.T @ aw) * scale
+    return _inverse_normal(aw) * scale
+
+
+def _inverse_normal(a: np.ndarray) -> np.ndarray:
+    """(A^T A)^-1 with A's columns scaled to unit norm first: 1/tau .. tau^2 span twenty
+    decades, and an unscaled pseudo-inverse would drop the small directions (a variance
+    of zero)."""
+    norms = np.linalg.norm(a, axis=0)
+    norms[norms == 0] = 1.0
+    an = a / norms[None, :]
+    return np.linalg.pinv(an.T @ an) / np.outer(norms, norms)
 
 
 def _edf(curve: AllanCurve, alphas: np.ndarray) -> np.ndarray:
