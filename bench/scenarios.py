@@ -181,7 +181,9 @@ def format_table(doc: dict[str, Any]) -> str:
         "  error: LS heading - truth, wrapped to +-180 deg; sigma: the seek's reported "
         "1-sigma;",
         "  bound: the white-noise Cramer-Rao bound sqrt(2/n) sigma_w / A; wall: one seek, "
-        "simulator start to stop",
+        "simulator start to stop;",
+        f"  an RMS of {doc['seeks']} seeks is known to +-{100 / math.sqrt(2 * doc['seeks']):.0f} "
+        "% (1 sigma), a mean to its standard error (s.e.)",
         "",
         f"{'scenario':16s} {'seeks':>5s} {'RMS':>9s} {'mean +- s.e.':>17s} "
         f"{'mean sigma':>10s} {'bound':>9s} {'RMS/bound':>9s} {'wall med':>8s} "
