@@ -5,7 +5,7 @@
   <ipxact:vendor>nsfpga</ipxact:vendor>
   <ipxact:library>nsfpga</ipxact:library>
   <ipxact:name>nsfpga</ipxact:name>
-  <ipxact:version>2.0</ipxact:version>
+  <ipxact:version>2.1</ipxact:version>
   <ipxact:memoryMaps>
     <ipxact:memoryMap>
       <ipxact:name>nsfpga_mmap</ipxact:name>
@@ -21,6 +21,17 @@ index to REC_POP removes it (only if the index matches, so a retried write is ha
 REC_LEVEL, just before them, tells whether a record is there: a READ of 16 words
 from REC_LEVEL fetches the level and REC_0 .. REC_14, a second one REC_15 .. REC_16.
 REC_0 reads 0 while the FIFO is empty.
+
+## Static recording
+
+CTRL.RECORD holds the turntable and integrates STATIC_WINDOWS windows of WINDOW_N samples
+back to back: every ADC sample from the one after the command belongs to exactly one
+window. The records are a seek's (INDEX the window number mod 2^16, TSTAMP of window k + 1
+that of window k plus N) with FLAG_STATIC set; they go to the FIFO only, not to the
+accumulator, whose sums stay those of the last seek or sweep. A window that ends while
+the record path is still full (the host not reading) is dropped, and the next record kept
+has FLAG_DROPPED. ABORT ends the recording at once: the window in progress gives no
+record. STATUS.BUSY is high until the last record has left the integrator, then DONE.
 
 ## The BP network
 
@@ -65,7 +76,7 @@ is busy gives undefined outputs.</ipxact:description>
             <ipxact:bitOffset>0</ipxact:bitOffset>
             <ipxact:resets>
               <ipxact:reset>
-                <ipxact:value>'h0</ipxact:value>
+                <ipxact:value>'h1</ipxact:value>
               </ipxact:reset>
             </ipxact:resets>
             <ipxact:bitWidth>16</ipxact:bitWidth>
@@ -278,6 +289,19 @@ is busy gives undefined outputs.</ipxact:description>
             <ipxact:volatile>true</ipxact:volatile>
             <ipxact:access>write-only</ipxact:access>
           </ipxact:field>
+          <ipxact:field>
+            <ipxact:name>RECORD</ipxact:name>
+            <ipxact:description>Start a static recording: STATIC_WINDOWS windows back to back, the turntable held (START wins when both are set)</ipxact:description>
+            <ipxact:bitOffset>5</ipxact:bitOffset>
+            <ipxact:resets>
+              <ipxact:reset>
+                <ipxact:value>'h0</ipxact:value>
+              </ipxact:reset>
+            </ipxact:resets>
+            <ipxact:bitWidth>1</ipxact:bitWidth>
+            <ipxact:volatile>true</ipxact:volatile>
+            <ipxact:access>write-only</ipxact:access>
+          </ipxact:field>
         </ipxact:register>
         <ipxact:register>
           <ipxact:name>STATUS</ipxact:name>
@@ -286,7 +310,7 @@ is busy gives undefined outputs.</ipxact:description>
           <ipxact:size>32</ipxact:size>
           <ipxact:field>
             <ipxact:name>BUSY</ipxact:name>
-            <ipxact:description>A seek is running</ipxact:description>
+            <ipxact:description>A seek or static recording is running</ipxact:description>
             <ipxact:bitOffset>0</ipxact:bitOffset>
             <ipxact:bitWidth>1</ipxact:bitWidth>
             <ipxact:volatile>true</ipxact:volatile>
@@ -294,7 +318,7 @@ is busy gives undefined outputs.</ipxact:description>
           </ipxact:field>
           <ipxact:field>
             <ipxact:name>DONE</ipxact:name>
-            <ipxact:description>The last seek ended (for any reason)</ipxact:description>
+            <ipxact:description>The last seek or recording ended (for any reason)</ipxact:description>
             <ipxact:bitOffset>1</ipxact:bitOffset>
             <ipxact:bitWidth>1</ipxact:bitWidth>
             <ipxact:volatile>true</ipxact:volatile>
@@ -310,7 +334,7 @@ is busy gives undefined outputs.</ipxact:description>
           </ipxact:field>
           <ipxact:field>
             <ipxact:name>ABORTED</ipxact:name>
-            <ipxact:description>The last seek was aborted</ipxact:description>
+            <ipxact:description>The last seek or recording was aborted</ipxact:description>
             <ipxact:bitOffset>3</ipxact:bitOffset>
             <ipxact:bitWidth>1</ipxact:bitWidth>
             <ipxact:volatile>true</ipxact:volatile>
@@ -612,6 +636,23 @@ is busy gives undefined outputs.</ipxact:description>
           <ipxact:field>
             <ipxact:name>LIMIT</ipxact:name>
             <ipxact:bitOffset>0</ipxact:bitOffset>
+            <ipxact:bitWidth>32</ipxact:bitWidth>
+            <ipxact:access>read-write</ipxact:access>
+          </ipxact:field>
+        </ipxact:register>
+        <ipxact:register>
+          <ipxact:name>STATIC_WINDOWS</ipxact:name>
+          <ipxact:description>Windows of a static recording (CTRL.RECORD), back to back, 1 .. 2^WINW; 0 ends it at once</ipxact:description>
+          <ipxact:addressOffset>'h6c</ipxact:addressOffset>
+          <ipxact:size>32</ipxact:size>
+          <ipxact:field>
+            <ipxact:name>N</ipxact:name>
+            <ipxact:bitOffset>0</ipxact:bitOffset>
+            <ipxact:resets>
+              <ipxact:reset>
+                <ipxact:value>'h0</ipxact:value>
+              </ipxact:reset>
+            </ipxact:resets>
             <ipxact:bitWidth>32</ipxact:bitWidth>
             <ipxact:access>read-write</ipxact:access>
           </ipxact:field>
@@ -1142,16 +1183,32 @@ is busy gives undefined outputs.</ipxact:description>
             <ipxact:access>read-only</ipxact:access>
           </ipxact:field>
           <ipxact:field>
+            <ipxact:name>FLAG_STATIC</ipxact:name>
+            <ipxact:description>A window of a static recording (CTRL.RECORD): not accumulated</ipxact:description>
+            <ipxact:bitOffset>8</ipxact:bitOffset>
+            <ipxact:bitWidth>1</ipxact:bitWidth>
+            <ipxact:volatile>true</ipxact:volatile>
+            <ipxact:access>read-only</ipxact:access>
+          </ipxact:field>
+          <ipxact:field>
+            <ipxact:name>FLAG_DROPPED</ipxact:name>
+            <ipxact:description>Static recording: windows before this one were dropped (the record path was full)</ipxact:description>
+            <ipxact:bitOffset>9</ipxact:bitOffset>
+            <ipxact:bitWidth>1</ipxact:bitWidth>
+            <ipxact:volatile>true</ipxact:volatile>
+            <ipxact:access>read-only</ipxact:access>
+          </ipxact:field>
+          <ipxact:field>
             <ipxact:name>FLAGS_SPARE</ipxact:name>
             <ipxact:description>Spare flag bits (0 in this core)</ipxact:description>
-            <ipxact:bitOffset>8</ipxact:bitOffset>
-            <ipxact:bitWidth>8</ipxact:bitWidth>
+            <ipxact:bitOffset>10</ipxact:bitOffset>
+            <ipxact:bitWidth>6</ipxact:bitWidth>
             <ipxact:volatile>true</ipxact:volatile>
             <ipxact:access>read-only</ipxact:access>
           </ipxact:field>
           <ipxact:field>
             <ipxact:name>INDEX</ipxact:name>
-            <ipxact:description>Position index</ipxact:description>
+            <ipxact:description>Position index (a static recording: the window number mod 2^16)</ipxact:description>
             <ipxact:bitOffset>16</ipxact:bitOffset>
             <ipxact:bitWidth>16</ipxact:bitWidth>
             <ipxact:volatile>true</ipxact:volatile>

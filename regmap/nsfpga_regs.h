@@ -20,7 +20,7 @@ extern "C" {
 #define NSFPGA__VERSION__MINOR_bm 0xffff
 #define NSFPGA__VERSION__MINOR_bp 0
 #define NSFPGA__VERSION__MINOR_bw 16
-#define NSFPGA__VERSION__MINOR_reset 0x0
+#define NSFPGA__VERSION__MINOR_reset 0x1
 #define NSFPGA__VERSION__MAJOR_bm 0xffff0000
 #define NSFPGA__VERSION__MAJOR_bp 16
 #define NSFPGA__VERSION__MAJOR_bw 16
@@ -93,6 +93,10 @@ extern "C" {
 #define NSFPGA__CTRL__BP_SWEEP_bp 4
 #define NSFPGA__CTRL__BP_SWEEP_bw 1
 #define NSFPGA__CTRL__BP_SWEEP_reset 0x0
+#define NSFPGA__CTRL__RECORD_bm 0x20
+#define NSFPGA__CTRL__RECORD_bp 5
+#define NSFPGA__CTRL__RECORD_bw 1
+#define NSFPGA__CTRL__RECORD_reset 0x0
 
 // reg - nsfpga.STATUS
 #define NSFPGA__STATUS__BUSY_bm 0x1
@@ -221,6 +225,12 @@ extern "C" {
 #define NSFPGA__ADC_LIMIT__LIMIT_bm 0xffffffff
 #define NSFPGA__ADC_LIMIT__LIMIT_bp 0
 #define NSFPGA__ADC_LIMIT__LIMIT_bw 32
+
+// reg - nsfpga.STATIC_WINDOWS
+#define NSFPGA__STATIC_WINDOWS__N_bm 0xffffffff
+#define NSFPGA__STATIC_WINDOWS__N_bp 0
+#define NSFPGA__STATIC_WINDOWS__N_bw 32
+#define NSFPGA__STATIC_WINDOWS__N_reset 0x0
 
 // reg - nsfpga.REC_POP
 #define NSFPGA__REC_POP__INDEX_bm 0xffff
@@ -419,9 +429,15 @@ extern "C" {
 #define NSFPGA__REC_0__FLAG_BP_SAT_bm 0x80
 #define NSFPGA__REC_0__FLAG_BP_SAT_bp 7
 #define NSFPGA__REC_0__FLAG_BP_SAT_bw 1
-#define NSFPGA__REC_0__FLAGS_SPARE_bm 0xff00
-#define NSFPGA__REC_0__FLAGS_SPARE_bp 8
-#define NSFPGA__REC_0__FLAGS_SPARE_bw 8
+#define NSFPGA__REC_0__FLAG_STATIC_bm 0x100
+#define NSFPGA__REC_0__FLAG_STATIC_bp 8
+#define NSFPGA__REC_0__FLAG_STATIC_bw 1
+#define NSFPGA__REC_0__FLAG_DROPPED_bm 0x200
+#define NSFPGA__REC_0__FLAG_DROPPED_bp 9
+#define NSFPGA__REC_0__FLAG_DROPPED_bw 1
+#define NSFPGA__REC_0__FLAGS_SPARE_bm 0xfc00
+#define NSFPGA__REC_0__FLAGS_SPARE_bp 10
+#define NSFPGA__REC_0__FLAGS_SPARE_bw 6
 #define NSFPGA__REC_0__INDEX_bm 0xffff0000
 #define NSFPGA__REC_0__INDEX_bp 16
 #define NSFPGA__REC_0__INDEX_bw 16
@@ -695,7 +711,8 @@ typedef struct __attribute__ ((__packed__)) {
     uint32_t ENC_FILTER;
     uint32_t ENC_HOME_VALUE;
     uint32_t ADC_LIMIT;
-    uint8_t RESERVED_6c_83[0x18];
+    uint32_t STATIC_WINDOWS;
+    uint8_t RESERVED_70_83[0x14];
     uint32_t REC_POP;
     uint32_t BP_CAPS;
     uint32_t BP_CAPS2;

@@ -11,7 +11,7 @@
 #include "nsfpga_regs.h"
 
 #define NSFPGA_ID_MAGIC 0x4E534647u
-#define NSFPGA_VERSION 0x00020000u
+#define NSFPGA_VERSION 0x00020001u
 #define NSFPGA_NREGS 128u
 #define NSFPGA_WORD(reg) (offsetof(nsfpga_t, reg) / 4u)
 
@@ -42,6 +42,7 @@
 #define NSFPGA_WORD_ENC_FILTER     0x18u
 #define NSFPGA_WORD_ENC_HOME_VALUE 0x19u
 #define NSFPGA_WORD_ADC_LIMIT      0x1Au
+#define NSFPGA_WORD_STATIC_WINDOWS 0x1Bu
 #define NSFPGA_WORD_REC_POP        0x21u
 #define NSFPGA_WORD_BP_CAPS        0x22u
 #define NSFPGA_WORD_BP_CAPS2       0x23u

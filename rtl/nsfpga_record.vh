@@ -7,7 +7,8 @@
 // REC_OFF_<VALUE>: its lowest bit in the word; REC_W_<VALUE>: its width, bits.
 localparam integer REC_OFF_FLAGS = 0;  // flags: The fields FLAG_MOVED .. FLAGS_SPARE of REC_0
 localparam integer REC_W_FLAGS = 16;                    // flags, unsigned
-localparam integer REC_OFF_INDEX = REC_OFF_FLAGS + REC_W_FLAGS;  // index: Position index
+// index: Position index (a static recording: the window number mod 2^16)
+localparam integer REC_OFF_INDEX = REC_OFF_FLAGS + REC_W_FLAGS;  // index (above)
 localparam integer REC_W_INDEX = 16;                    // index, unsigned
 // encoder: Head record: encoder count at the window centre
 localparam integer REC_OFF_ENCODER = REC_OFF_INDEX + REC_W_INDEX;  // encoder (above)
@@ -52,3 +53,7 @@ localparam integer REC_BIT_FLAG_OUT_OF_RANGE = 5;  // Samples beyond ADC_LIMIT i
 // REC_15/16 hold the residual against the loaded network
 localparam integer REC_BIT_FLAG_RESIDUAL = 6;      // bit of FLAG_RESIDUAL (above)
 localparam integer REC_BIT_FLAG_BP_SAT = 7;        // The network's output saturated at this angle
+// A window of a static recording (CTRL.RECORD): not accumulated
+localparam integer REC_BIT_FLAG_STATIC = 8;        // bit of FLAG_STATIC (above)
+// Static recording: windows before this one were dropped (the record path was full)
+localparam integer REC_BIT_FLAG_DROPPED = 9;       // bit of FLAG_DROPPED (above)

@@ -7,7 +7,7 @@
 // line with its name, address, access and description.
 localparam [31:0] REGMAP_ID_MAGIC = 32'h4E534647;  // the constant of register ID
 // the constant of register VERSION, major << 16 | minor
-localparam [31:0] REGMAP_VERSION = 32'h00020000;   // VERSION's constant
+localparam [31:0] REGMAP_VERSION = 32'h00020001;   // VERSION's constant
 localparam integer REGMAP_NREGS = 128;  // word addresses the register file decodes, 0 .. NREGS - 1
 // ID, 0x00, r: Magic 0x4E534647 ("NSFG")
 localparam [7:0] REG_ID = 8'h00;         // word address
@@ -64,13 +64,16 @@ localparam integer BIT_CTRL_FIFO_CLEAR = 2;  // Empty the record FIFO
 localparam integer BIT_CTRL_HOME = 3;        // bit of HOME (above)
 // Sweep the network over the grid into the accumulator (ignored during a seek)
 localparam integer BIT_CTRL_BP_SWEEP = 4;    // bit of BP_SWEEP (above)
+// Start a static recording: STATIC_WINDOWS windows back to back, the turntable held (START wins
+//   when both are set)
+localparam integer BIT_CTRL_RECORD = 5;      // bit of RECORD (above)
 // STATUS, 0x09, r: Sequencer, accumulator and network state
 localparam [7:0] REG_STATUS = 8'h09;               // word address
-localparam integer BIT_STATUS_BUSY = 0;            // A seek is running
-localparam integer BIT_STATUS_DONE = 1;            // The last seek ended (for any reason)
+localparam integer BIT_STATUS_BUSY = 0;            // A seek or static recording is running
+localparam integer BIT_STATUS_DONE = 1;  // The last seek or recording ended (for any reason)
 // The last seek stopped: a position was not reached in time
 localparam integer BIT_STATUS_TIMEOUT = 2;         // bit of TIMEOUT (above)
-localparam integer BIT_STATUS_ABORTED = 3;         // The last seek was aborted
+localparam integer BIT_STATUS_ABORTED = 3;         // The last seek or recording was aborted
 localparam integer BIT_STATUS_HEADING_VALID = 4;   // HEADING and MAG hold the last seek's result
 localparam integer BIT_STATUS_ACC_BUSY = 5;        // The accumulator is working
 localparam integer BIT_STATUS_ACC_OVERFLOW = 6;    // More records than the accumulator holds (2^PW)
@@ -149,6 +152,11 @@ localparam integer ENC_HOME_VALUE_COUNT_WIDTH = 32;  // width, bits
 localparam [7:0] REG_ADC_LIMIT = 8'h1A;         // word address
 localparam integer ADC_LIMIT_LIMIT_LSB = 0;     // lowest bit
 localparam integer ADC_LIMIT_LIMIT_WIDTH = 32;  // width, bits
+// STATIC_WINDOWS, 0x1B, rw: Windows of a static recording (CTRL.RECORD), back to back, 1 ..
+//   2^WINW; 0 ends it at once
+localparam [7:0] REG_STATIC_WINDOWS = 8'h1B;     // word address
+localparam integer STATIC_WINDOWS_N_LSB = 0;     // lowest bit
+localparam integer STATIC_WINDOWS_N_WIDTH = 32;  // width, bits
 // REC_POP, 0x21, w: Write the head record's index to remove it
 localparam [7:0] REG_REC_POP = 8'h21;         // word address
 localparam integer REC_POP_INDEX_LSB = 0;     // lowest bit
@@ -292,9 +300,14 @@ localparam integer BIT_REC_0_FLAG_OUT_OF_RANGE = 5;  // Samples beyond ADC_LIMIT
 // REC_15/16 hold the residual against the loaded network
 localparam integer BIT_REC_0_FLAG_RESIDUAL = 6;      // bit of FLAG_RESIDUAL (above)
 localparam integer BIT_REC_0_FLAG_BP_SAT = 7;        // The network's output saturated at this angle
-localparam integer REC_0_FLAGS_SPARE_LSB = 8;        // Spare flag bits (0 in this core): lowest bit
-localparam integer REC_0_FLAGS_SPARE_WIDTH = 8;      // width, bits
-localparam integer REC_0_INDEX_LSB = 16;             // Position index: lowest bit
+// A window of a static recording (CTRL.RECORD): not accumulated
+localparam integer BIT_REC_0_FLAG_STATIC = 8;        // bit of FLAG_STATIC (above)
+// Static recording: windows before this one were dropped (the record path was full)
+localparam integer BIT_REC_0_FLAG_DROPPED = 9;       // bit of FLAG_DROPPED (above)
+localparam integer REC_0_FLAGS_SPARE_LSB = 10;       // Spare flag bits (0 in this core): lowest bit
+localparam integer REC_0_FLAGS_SPARE_WIDTH = 6;      // width, bits
+// Position index (a static recording: the window number mod 2^16): lowest bit
+localparam integer REC_0_INDEX_LSB = 16;             // lowest bit of INDEX (above)
 localparam integer REC_0_INDEX_WIDTH = 16;           // width, bits
 // REC_1, 0x42, r: Head record: encoder count at the window centre
 localparam [7:0] REG_REC_1 = 8'h42;           // word address
@@ -489,4 +502,4 @@ localparam [7:0] REG_STAT_S4_2 = 8'h71;       // word address
 localparam integer STAT_S4_2_SUM_LSB = 0;     // lowest bit
 localparam integer STAT_S4_2_SUM_WIDTH = 32;  // width, bits
 localparam [127:0] REGMAP_WRITABLE =  // bit a: word address a is writable
-    128'h000000000000000000000FE207FF0140;
+    128'h000000000000000000000FE20FFF0140;

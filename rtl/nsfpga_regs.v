@@ -8,11 +8,11 @@
 // multiplexer). reg_writable tells the bridge, combinationally
 // from reg_addr, whether a write to that address is allowed.
 //
-// Holds the seek configuration, turns CTRL writes into one-clock pulses, shows the head
-// record of the record FIFO as the words REC_0 .. REC_16 (the record is packed by
-// record_pack in the layout of rtl/nsfpga_record.vh and unpacked into the words by
-// rtl/nsfpga_record_words.vh, both generated from the source) and pops it when REC_POP is
-// written with that record's index. Holds the BP network's configuration and turns
+// Holds the seek and static-recording configuration, turns CTRL writes into one-clock
+// pulses, shows the head record of the record FIFO as the words REC_0 .. REC_16 (the
+// record is packed by record_pack in the layout of rtl/nsfpga_record.vh and unpacked into
+// the words by rtl/nsfpga_record_words.vh, both generated from the source) and pops it
+// when REC_POP is written with that record's index. Holds the BP network's configuration and turns
 // BP_WEIGHT writes into weights-RAM writes (fields ADDR and VALUE). Wide values (sums,
 // accumulators) are read as 32-bit words, least significant first, sign- or zero-extended.
 module nsfpga_regs #(
@@ -28,6 +28,7 @@ module nsfpga_regs #(
     parameter G         = 16,                 // accumulator guard bits
     parameter ITER      = 30,                 // CORDIC micro-rotations
     parameter PW        = 12,                 // log2 of the accumulator's record capacity
+    parameter WINW      = 20,                 // static recording: up to 2^WINW windows
     parameter XW        = SW + G + 2 + PW,    // accumulator X, Y width, bits (signed)
     parameter MW        = XW + 2,             // magnitude width, bits
     parameter ADC_FS_UV = 10_000_000,         // ADC full scale, microvolts
@@ -73,8 +74,10 @@ module nsfpga_regs #(
     output reg  [FW-1:0]   cfg_enc_filter,
     output reg  [CW-1:0]   cfg_home_value,
     output reg  [DW-1:0]   cfg_adc_limit,
+    output reg  [WINW:0]   cfg_static_windows,
     output reg             ctl_home,
     output reg             ctl_start,
+    output reg             ctl_record,
     output reg             ctl_abort,
     output reg             ctl_fifo_clear,
     // status
@@ -197,6 +200,7 @@ module nsfpga_regs #(
 
     always @(posedge clk) begin
         ctl_start      <= 1'b0;
+        ctl_record     <= 1'b0;
         ctl_abort      <= 1'b0;
         ctl_fifo_clear <= 1'b0;
         ctl_home       <= 1'b0;
@@ -216,6 +220,7 @@ module nsfpga_regs #(
             cfg_enc_filter <= {FW{1'b0}};
             cfg_home_value <= {CW{1'b0}};
             cfg_adc_limit  <= {1'b0, {(DW - 1){1'b1}}};
+            cfg_static_windows <= {(WINW + 1){1'b0}};
             cfg_bp_hidden  <= {BP_NHW{1'b0}};
             cfg_bp_sh1     <= 6'd0;
             cfg_bp_sh2     <= 6'd0;
@@ -232,6 +237,7 @@ module nsfpga_regs #(
                     ctl_fifo_clear <= reg_wdata[BIT_CTRL_FIFO_CLEAR];
                     ctl_home       <= reg_wdata[BIT_CTRL_HOME];
                     ctl_bp_sweep   <= reg_wdata[BIT_CTRL_BP_SWEEP];
+                    ctl_record     <= reg_wdata[BIT_CTRL_RECORD];
                 end
                 REG_NPOS:          cfg_npos      <= reg_wdata[PW:0];
                 REG_STEP_INT:      cfg_step_int  <= reg_wdata[CW-1:0];
@@ -244,6 +250,7 @@ module nsfpga_regs #(
                 REG_ENC_FILTER:    cfg_enc_filter <= reg_wdata[FW-1:0];
                 REG_ENC_HOME_VALUE: cfg_home_value <= reg_wdata[CW-1:0];
                 REG_ADC_LIMIT:     cfg_adc_limit <= reg_wdata[DW-1:0];
+                REG_STATIC_WINDOWS: cfg_static_windows <= reg_wdata[WINW:0];
                 REG_REC_POP:       rec_pop       <= rec_valid && rec_index ==
                                     reg_wdata[REC_POP_INDEX_LSB +: REC_POP_INDEX_WIDTH];
                 REG_BP_HIDDEN:     cfg_bp_hidden <= (reg_wdata > BP_NMAX) ? BP_NMAX[BP_NHW-1:0]
@@ -338,6 +345,7 @@ module nsfpga_regs #(
         words[32 * REG_ENC_FILTER +: 32] = {{(32 - FW){1'b0}}, cfg_enc_filter};
         words[32 * REG_ENC_HOME_VALUE +: 32] = {{(32 - CW){1'b0}}, cfg_home_value};
         words[32 * REG_ADC_LIMIT +: 32] = {{(32 - DW){1'b0}}, cfg_adc_limit};
+        words[32 * REG_STATIC_WINDOWS +: 32] = {{(31 - WINW){1'b0}}, cfg_static_windows};
         words[32 * REG_REC_LEVEL +: 32] = {{(32 - LW){1'b0}}, rec_level};
         for (ri = 0; ri < REC_NWORDS; ri = ri + 1)
             words[32 * (REC0 + ri) +: 32] = rec_words[32 * ri +: 32];

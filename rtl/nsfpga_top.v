@@ -6,12 +6,16 @@
 // the gyro ADC -> a front end chosen by ADC_FRONTEND (0: adc_spi, a 24-bit SPI ADC with
 // data-ready; 1: sd_adc_rx + cic_decimator, a 1-bit sigma-delta modulator clocked by the
 // FPGA) -> window_integrator, which the sequencer starts once per position after indexing
-// the turntable (step/dir) and settling. Each window's record (packed by record_pack in the
+// the turntable (step/dir) and settling, or once for a static recording (CTRL.RECORD: the
+// turntable held, STATIC_WINDOWS windows back to back, every sample in exactly one window;
+// their records carry FLAG_STATIC, and FLAG_DROPPED after a window the full record path
+// had to drop). Each window's record (packed by record_pack in the
 // layout rtl/nsfpga_record.vh, generated from regmap/nsfpga.rdl) goes through
 // count_to_angle (encoder count to angle) to bp_engine, which adds its residual against the
 // loaded BP network (bp_infer) and sends it both to the record FIFO (read by the host) and
 // to the seek accumulator (CORDIC rotation of the window sum by the encoder angle,
-// then the vectoring that gives the on-chip heading). On CTRL.BP_SWEEP the engine feeds the
+// then the vectoring that gives the on-chip heading; a static recording's records go to the
+// FIFO only). On CTRL.BP_SWEEP the engine feeds the
 // accumulator the network's outputs over an angle grid instead (the BP heading). The host
 // reaches the register file through uart_rx -> frame_rx -> reg_bridge -> uart_tx. One clock
 // domain; every pin input is synchronised in its block.
@@ -27,6 +31,7 @@ module nsfpga_top #(
     parameter ITER         = 40,           // accumulator CORDIC micro-rotations
     parameter ZW           = 56,           // accumulator CORDIC angle width, bits, 32 .. 64
     parameter PW           = 12,           // up to 2^PW positions per seek (records accumulated)
+    parameter WINW         = 20,           // up to 2^WINW windows per static recording
     parameter ADC_FS_UV    = 10_000_000,   // ADC full scale, microvolts (register ADC_FS_UV)
     parameter FIFO_DEPTH   = 16,           // record FIFO depth, records (a power of two)
     parameter FRAME_TIMEOUT_CLKS = CLKS_PER_BIT * 100,   // request byte gap timeout, clocks
@@ -70,7 +75,7 @@ module nsfpga_top #(
     localparam MW   = XW + 2;                   // magnitude (the accumulator's CORDIC width)
     localparam U    = SW + G - 2;               // unit exponent of the accumulator's unit sums
     localparam STW  = SW + PW + 2 * XW + 8 * (U + 2 + PW);   // the accumulator's stats bus
-    localparam TW   = 32;           // tag: {flags, index}
+    localparam TW   = 33;                       // tag: {static, flags, index}
     localparam TSW  = 48;                       // record time stamp, u(TSW) samples
     localparam FW   = 8;                        // encoder glitch filter length width
     // The tanh table (bp_tanh_rom.v, generated) fixes these formats of the network.
@@ -178,32 +183,37 @@ module nsfpga_top #(
     wire [31:0]   cfg_step_frac, cfg_settle, cfg_timeout;
     wire [NW-1:0] cfg_window;
     wire [15:0]   cfg_step_half, cfg_stable;
-    wire          ctl_start, ctl_abort, ctl_fifo_clear;
+    wire [WINW:0] cfg_static_windows;
+    wire          ctl_start, ctl_record, ctl_abort, ctl_fifo_clear;
 
     // ---------------------------------------------------------------- sequencer
     wire          seq_busy, seq_done, seq_timeout, seq_aborted;
-    wire          integ_start, integ_busy;
+    wire          integ_start, integ_busy, integ_stop, integ_win_end, integ_win_drop;
     wire [NW-1:0] integ_nsamp;
+    wire [WINW:0] integ_nwin;
+    wire          seq_recording;
     wire [15:0]   pos_index, pos_flags;
     wire [CW-1:0] pos_count;
     wire          acc_clear, acc_finish;
     wire [CW-1:0] seq_target;
     wire          seq_in_position;
 
-    sequencer #(.CPR(CPR), .CW(CW), .NW(NW), .PW(PW)) u_seq (
+    sequencer #(.CPR(CPR), .CW(CW), .NW(NW), .PW(PW), .WINW(WINW)) u_seq (
         .clk(clk), .rst(rst),
-        .start(ctl_start), .abort(ctl_abort),
+        .start(ctl_start), .record(ctl_record), .abort(ctl_abort),
         .cfg_npos(cfg_npos), .cfg_step_int(cfg_step_int), .cfg_step_frac(cfg_step_frac),
         .cfg_settle(cfg_settle), .cfg_window(cfg_window), .cfg_step_half(cfg_step_half),
         .cfg_stable(cfg_stable), .cfg_timeout(cfg_timeout),
+        .cfg_static_windows(cfg_static_windows),
         .enc_count(enc_count), .enc_moved(enc_moved), .enc_illegal(enc_illegal),
         .pos_events({adc_overrun, enc_index_err}),
-        .integ_busy(integ_busy),
+        .integ_busy(integ_busy), .integ_win_end(integ_win_end),
         .step(step), .dir(dir),
-        .integ_start(integ_start), .integ_nsamp(integ_nsamp),
+        .integ_start(integ_start), .integ_nsamp(integ_nsamp), .integ_nwin(integ_nwin),
+        .integ_stop(integ_stop),
         .pos_index(pos_index), .pos_count(pos_count), .pos_flags(pos_flags),
         .busy(seq_busy), .done(seq_done), .timeout_err(seq_timeout), .aborted(seq_aborted),
-        .acc_clear(acc_clear), .acc_finish(acc_finish),
+        .acc_clear(acc_clear), .acc_finish(acc_finish), .recording(seq_recording),
         .target(seq_target), .in_position(seq_in_position)
     );
 
@@ -216,24 +226,34 @@ module nsfpga_top #(
     wire [DW-1:0]  win_min, win_max;
     wire [TSW-1:0] win_tstamp;
     wire [CW-1:0]  win_count, win_spread;
+    wire           win_gap;
     wire [DW-1:0]  cfg_adc_limit;
 
-    window_integrator #(.DW(DW), .NW(NW), .TW(TW), .CPR(CPR), .CW(CW), .TSW(TSW)) u_win (
+    window_integrator #(.DW(DW), .NW(NW), .TW(TW), .CPR(CPR), .CW(CW), .TSW(TSW),
+                        .WINW(WINW)) u_win (
         .clk(clk), .rst(rst),
-        .start(integ_start), .n_samples(integ_nsamp),
-        .tag_in({pos_flags, pos_index}), .busy(integ_busy),
+        .start(integ_start), .n_samples(integ_nsamp), .cfg_nwin(integ_nwin),
+        .tag_in({seq_recording, pos_flags, pos_index}), .stop(integ_stop),
+        .busy(integ_busy), .win_end(integ_win_end), .win_drop(integ_win_drop),
         .enc_count(enc_count), .cfg_limit(cfg_adc_limit),
         .s_axis_tvalid(smp_valid), .s_axis_tdata(smp_data), .s_axis_tuser(smp_sat),
         .m_axis_tvalid(win_valid), .m_axis_tready(win_ready),
         .m_axis_nsamp(win_nsamp), .m_axis_sum(win_sum), .m_axis_sumsq(win_sumsq),
         .m_axis_tag(win_tag), .m_axis_min(win_min), .m_axis_max(win_max),
         .m_axis_sat(win_sat), .m_axis_oor(win_oor), .m_axis_tstamp(win_tstamp),
-        .m_axis_count(win_count), .m_axis_spread(win_spread)
+        .m_axis_count(win_count), .m_axis_spread(win_spread), .m_axis_gap(win_gap)
     );
 
-    // The record: the window's values (flags: the sequencer's, plus saturated and
-    // out-of-range set by record_pack) packed at their offsets; the engine's residual and
-    // flags join them at the FIFO (the second path of record_pack, below).
+    // The record: the window's values (flags: the sequencer's, FLAG_STATIC from the tag and
+    // FLAG_DROPPED from the integrator's gap, plus saturated and out-of-range set by
+    // record_pack) packed at their offsets; the engine's residual and flags join them at the
+    // FIFO (the second path of record_pack, below).
+    reg  [15:0]     win_flags;
+    always @* begin
+        win_flags                       = win_tag[31:16];
+        win_flags[REC_BIT_FLAG_STATIC]  = win_tag[32];
+        win_flags[REC_BIT_FLAG_DROPPED] = win_gap;
+    end
     wire [PLW-1:0]  rec_in;
     wire [PLW-1:0]  bpr_rec;
     wire [RW-1:0]   bpr_residual;
@@ -241,7 +261,7 @@ module nsfpga_top #(
     wire [RECW-1:0] rec_out;
 
     record_pack #(.CW(CW), .NW(NW), .DW(DW), .SW(SW), .QW(QW), .TSW(TSW), .RW(RW)) u_pack (
-        .s_flags(win_tag[31:16]), .s_index(win_tag[15:0]), .s_encoder(win_count),
+        .s_flags(win_flags), .s_index(win_tag[15:0]), .s_encoder(win_count),
         .s_spread(win_spread), .s_nsamp(win_nsamp), .s_sum_y(win_sum), .s_sum_y2(win_sumsq),
         .s_y_min(win_min), .s_y_max(win_max), .s_saturated(win_sat),
         .s_out_of_range(win_oor), .s_tstamp(win_tstamp), .m_payload(rec_in),
@@ -347,10 +367,18 @@ module nsfpga_top #(
         end
     end
 
+    // A static recording's records go to the FIFO only: the engine's copy for the accumulator
+    // is taken here and dropped. m_acc carries a record exactly while no sweep runs (the
+    // engine starts a sweep only when idle and takes no record during one), and the engine
+    // holds that record's payload on m_rec_payload until both copies have left.
+    wire bpa_static = !bp_sweep_busy && bpr_rec[REC_OFF_FLAGS + REC_BIT_FLAG_STATIC];
+    wire acc_in_ready;
+    assign bpa_ready = acc_in_ready || bpa_static;
+
     seek_accumulator #(.SW(SW), .G(G), .PW(PW), .ITER(ITER), .ZW(ZW), .U(U)) u_acc (
         .clk(clk), .rst(rst),
         .clear(acc_clear || bp_acc_clear), .finish(acc_finish_go || bp_acc_finish),
-        .s_axis_tvalid(bpa_valid), .s_axis_tready(bpa_ready),
+        .s_axis_tvalid(bpa_valid && !bpa_static), .s_axis_tready(acc_in_ready),
         .s_axis_angle(bpa_theta), .s_axis_sum(bpa_sum),
         .acc_x(acc_x), .acc_y(acc_y), .acc_nrec(acc_nrec),
         .heading(acc_heading), .magnitude(acc_magnitude),
@@ -398,7 +426,7 @@ module nsfpga_top #(
 
     nsfpga_regs #(
         .CLK_HZ(CLK_HZ), .CPR(CPR), .CW(CW), .DW(DW), .NW(NW), .SW(SW), .QW(QW), .G(G),
-        .ITER(ITER), .PW(PW), .XW(XW), .MW(MW), .ADC_FS_UV(ADC_FS_UV), .FW(FW), .TSW(TSW),
+        .ITER(ITER), .PW(PW), .WINW(WINW), .XW(XW), .MW(MW), .ADC_FS_UV(ADC_FS_UV), .FW(FW), .TSW(TSW),
         .U(U), .ZW(ZW), .STW(STW),
         .BP_NMAX(BP_NMAX), .BP_XW(BP_XW), .BP_WW(BP_WW), .BP_HF(BP_HF), .BP_HI(BP_HI),
         .BP_TA(BP_TA), .BP_TF(BP_TF), .BP_EF(BP_EF), .BP_FO(BP_FO), .BP_OW(BP_OW), .RW(RW),
@@ -411,8 +439,8 @@ module nsfpga_top #(
         .cfg_settle(cfg_settle), .cfg_window(cfg_window), .cfg_step_half(cfg_step_half),
         .cfg_stable(cfg_stable), .cfg_timeout(cfg_timeout),
         .cfg_enc_filter(cfg_enc_filter), .cfg_home_value(cfg_home_value),
-        .cfg_adc_limit(cfg_adc_limit), .ctl_home(ctl_home),
-        .ctl_start(ctl_start), .ctl_abort(ctl_abort), .ctl_fifo_clear(ctl_fifo_clear),
+        .cfg_adc_limit(cfg_adc_limit), .cfg_static_windows(cfg_static_windows),
+        .ctl_home(ctl_home), .ctl_start(ctl_start), .ctl_record(ctl_record), .ctl_abort(ctl_abort), .ctl_fifo_clear(ctl_fifo_clear),
         .seq_busy(seq_busy), .seq_done(seq_done), .seq_timeout(seq_timeout),
         .seq_aborted(seq_aborted), .pos_index(pos_index), .enc_count(enc_count),
         .enc_illegal_count(enc_illegal_count), .enc_homed(enc_homed),
@@ -434,7 +462,7 @@ module nsfpga_top #(
     // Outputs of the blocks that this version of the core does not use yet.
     /* verilator lint_off UNUSEDSIGNAL */
     wire unused = &{1'b0, enc_fwd, enc_bwd, enc_index, seq_target, seq_in_position,
-                    rx_frame_err, pos_count, bp_sweep_busy};
+                    rx_frame_err, pos_count, integ_win_drop};
     /* verilator lint_on UNUSEDSIGNAL */
 
     assign led_busy  = seq_busy || acc_busy || bp_busy;

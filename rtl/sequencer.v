@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // sequencer: indexes the turntable through cfg_npos positions and acquires one window at
-// each.
+// each (a seek); or, holding the turntable, acquires cfg_static_windows windows back to back
+// (a static recording).
 //
 // start (pulse, while idle): c0 = enc_count; the target accumulator T (a count with 32
 // fractional bits) = c0 . 2^31 (the +1/2 rounds); target 0 = c0. npos and the step are
@@ -21,6 +22,17 @@
 // abort (pulse, while busy): stop at once (done, aborted); the integrator may finish.
 // After the last record was accepted: acc_finish pulse, done. npos = 0 ends at once
 // (done, no acc_finish).
+// Static recording: record (pulse, while idle; start wins when both come together):
+//   no step, no move, no settling, no acc_clear: integ_start at once with integ_nwin =
+//   cfg_static_windows (u(WINW+1), 1 .. 2^WINW; a seek's windows get integ_nwin = 1), so the
+//   integrator runs that many windows of cfg_window samples back to back; `recording` is high
+//   throughout (the top marks the records static and keeps them from the seek accumulator).
+//   Each integ_win_end (the integrator's pulse with a window's last sample, the clock its tag
+//   is sampled) advances pos_index (the window number mod 2^16) and starts the next window's
+//   flags. When integ_busy falls (the last record accepted or dropped): done, no acc_finish.
+//   cfg_static_windows = 0 ends at once (done). abort: stop at once (done, aborted) and
+//   integ_stop (= abort while recording, combinational) ends the integrator's acquisition:
+//   the window in progress gives no record; records of finished windows still go out.
 // Exact timing, in rising edges: start at edge s -> acc_clear after s, first arrival
 // check at edge s+1 (with the enc_count of that edge); a step decided at edge e is high
 // after edges e .. e+h-1, the next check is at edge e+2h (h = cfg_step_half). Arrival at
@@ -34,22 +46,31 @@
 // bit1 ILLEGAL = enc_illegal at an edge from the position's start edge (s or E) on;
 // bits 3:2 = pos_events[1:0] (index-check error, ADC overrun in the core), the same way.
 // pos_index, pos_count stay fixed and pos_flags only gains bits while integ_busy.
-// Latency: per position, as above; integ_nsamp is cfg_window (combinational).
+// A static window's flags: the same events, at the edges from the one with the previous
+// window's integ_win_end (for window 0: the record edge r, MOVED from r + 1) up to the edge
+// before its own integ_win_end, so every edge's events go to exactly one window. Exact timing:
+// record at edge r -> integ_start high after r; integ_busy not looked at at edge r + 1; the
+// first edge E >= r + 2 with integ_busy low: done after E.
+// Latency: per position, as above; integ_nsamp is cfg_window and integ_nwin cfg_static_windows
+// or 1 (combinational).
 // Formats: counts (enc_count, targets, pos_count, cfg_step_int) u(CW) in 0 .. CPR-1;
 // cfg_step_frac u32 in 2^-32 counts; T u(CW) integer . u32 fraction; cfg_npos u(PW+1),
 // 0 .. 2^PW; cfg_settle, cfg_step_half, cfg_stable, cfg_timeout unsigned clocks; cfg_window
-// u(NW) samples; pos_index u16; pos_flags bits 3:0 as above, 15:4 zero.
+// u(NW) samples; cfg_static_windows, integ_nwin u(WINW+1) windows; pos_index u16; pos_flags
+// bits 3:0 as above, 15:4 zero.
 `default_nettype none
 
 module sequencer #(
     parameter CPR = 460800,          // encoder counts per revolution, >= 2
     parameter CW  = $clog2(CPR),     // count width, bits (derived: leave at the default)
     parameter NW  = 20,              // window length width (cfg_window, integ_nsamp), bits
-    parameter PW  = 12               // positions per seek up to 2^PW (cfg_npos is PW + 1 bits)
+    parameter PW  = 12,              // positions per seek up to 2^PW (cfg_npos is PW + 1 bits)
+    parameter WINW = 20              // static windows up to 2^WINW (cfg_static_windows: WINW + 1 bits)
 ) (
     input  wire          clk,
     input  wire          rst,
     input  wire          start,
+    input  wire          record,
     /* verilator lint_off SYMRSVDWORD */
     input  wire          abort,
     /* verilator lint_on SYMRSVDWORD */
@@ -61,16 +82,20 @@ module sequencer #(
     input  wire [15:0]   cfg_step_half,
     input  wire [15:0]   cfg_stable,
     input  wire [31:0]   cfg_timeout,
+    input  wire [WINW:0] cfg_static_windows,
     input  wire [CW-1:0] enc_count,
     input  wire          enc_moved,
     input  wire          enc_illegal,
     input  wire [1:0]    pos_events,    // more per-position events, flagged like enc_illegal
     input  wire          integ_busy,
+    input  wire          integ_win_end, // the integrator took a window's last sample
 
     output reg           step,
     output wire          dir,
     output reg           integ_start,
     output wire [NW-1:0] integ_nsamp,
+    output wire [WINW:0] integ_nwin,
+    output wire          integ_stop,
     output reg  [15:0]   pos_index,
     output reg  [CW-1:0] pos_count,
     output reg  [15:0]   pos_flags,
@@ -80,6 +105,7 @@ module sequencer #(
     output reg           aborted,
     output reg           acc_clear,
     output reg           acc_finish,
+    output wire          recording,     // a static recording runs
     // extra status outputs
     output wire [CW-1:0] target,        // current position's target count
     output wire          in_position    // settling or acquiring the current position
@@ -91,7 +117,8 @@ module sequencer #(
                      S_LOW    = 3'd3,   // step low; arrival check at its end
                      S_STABLE = 3'd4,   // waiting for the encoder to rest
                      S_SETTLE = 3'd5,   // settling
-                     S_ACQ    = 3'd6;   // acquiring, until the record is taken
+                     S_ACQ    = 3'd6,   // acquiring, until the record is taken
+                     S_STATIC = 3'd7;   // a static recording: windows back to back
 
     localparam integer  CPR_I  = CPR;              // CPR as a 32-bit integer
     localparam integer  CPR2_I = 2 * CPR;          // 2 CPR
@@ -114,7 +141,10 @@ module sequencer #(
     reg          acq_first;      // the edge right after integ_start
 
     assign dir         = 1'b1;
-    assign integ_nsamp     = cfg_window;
+    assign integ_nsamp = cfg_window;
+    assign recording   = (state == S_STATIC);
+    assign integ_nwin  = recording ? cfg_static_windows : {{WINW{1'b0}}, 1'b1};
+    assign integ_stop  = recording && abort;
     assign busy        = (state != S_IDLE);
     assign target      = t_int;
     assign in_position = (state == S_SETTLE) || (state == S_ACQ);
@@ -234,6 +264,20 @@ module sequencer #(
                     end else begin
                         state <= S_MOVE;
                     end
+                end else if (record) begin
+                    done        <= 1'b0;
+                    timeout_err <= 1'b0;
+                    aborted     <= 1'b0;
+                    pos_index   <= 16'd0;
+                    pos_count   <= enc_count;
+                    pos_flags   <= {12'd0, pos_ev, 1'b0};
+                    if (cfg_static_windows == {(WINW+1){1'b0}}) begin
+                        done        <= 1'b1;
+                    end else begin
+                        integ_start <= 1'b1;
+                        acq_first   <= 1'b1;
+                        state       <= S_STATIC;
+                    end
                 end
             end else if (abort) begin
                 state   <= S_IDLE;
@@ -306,6 +350,18 @@ module sequencer #(
                                 move_cnt  <= 32'd1;
                                 state     <= S_MOVE;
                             end
+                        end else if (enc_moved) begin
+                            pos_flags[0] <= 1'b1;
+                        end
+                    end
+                    S_STATIC: begin
+                        acq_first <= 1'b0;
+                        if (!acq_first && !integ_busy) begin
+                            state <= S_IDLE;
+                            done  <= 1'b1;
+                        end else if (integ_win_end) begin   // the next window's flags
+                            pos_index <= pos_index_inc[15:0];
+                            pos_flags <= {12'd0, pos_ev, enc_moved};
                         end else if (enc_moved) begin
                             pos_flags[0] <= 1'b1;
                         end

@@ -51,8 +51,8 @@ def test_drift_is_caught(tmp_path: Path) -> None:
     gen = _generator()
     src = (ROOT / "regmap" / "nsfpga.rdl").read_text()
     edited = tmp_path / "nsfpga.rdl"
-    edited.write_text(src.replace("FLAG_BP_SAT[7:7]", "FLAG_BP_SAT[8:8]")
-                      .replace("FLAGS_SPARE[15:8]", "FLAGS_SPARE[15:9]"))
+    edited.write_text(src.replace("FLAG_DROPPED[9:9]", "FLAG_DROPPED[10:10]")
+                      .replace("FLAGS_SPARE[15:10]", "FLAGS_SPARE[15:11]"))
     gen.generate(tmp_path / "out", edited)
     changed = [rel for rel in gen.OUTPUTS
                if (tmp_path / "out" / rel).read_bytes() != (ROOT / rel).read_bytes()]
@@ -89,7 +89,7 @@ def test_addresses_unique_and_in_range() -> None:
             assert 0 <= f.lsb and f.lsb + f.width <= 32, (r.name, f.name)
             assert not bits & F.mask(f), (r.name, f.name)
             bits |= F.mask(f)
-    assert R.ID_MAGIC == 0x4E534647 and R.VERSION == 0x00020000
+    assert R.ID_MAGIC == 0x4E534647 and R.VERSION == 0x00020001
 
 
 def test_the_addresses_and_bits_of_the_map_before_the_rdl() -> None:

@@ -18,7 +18,7 @@ from nsfpga.model import bp as bp_model
 
 A = F.ADDR
 PARAMS = {"CLK_HZ": 12_345_678, "CPR": 460800, "ADC_FS_UV": 10_000_000}
-CW, DW, NW, G, ITER, PW, FW, TSW = 19, 24, 20, 16, 30, 12, 8, 48
+CW, DW, NW, G, ITER, PW, FW, TSW, WINW = 19, 24, 20, 16, 30, 12, 8, 48, 20
 SW, QW = DW + NW, 2 * DW - 1 + NW
 XW = SW + G + 2 + PW
 MW = XW + 2
@@ -26,6 +26,7 @@ BP = bp_model.DEFAULT
 RW = max(SW + BP.fo, NW + BP.ow) + 1
 # Every parameter a reset_expr or rtl_width of the source names, as nsfpga_regs is built here.
 ENV = {**PARAMS, "CW": CW, "DW": DW, "NW": NW, "G": G, "ITER": ITER, "PW": PW, "FW": FW,
+       "WINW": WINW,
        "TSW": TSW, "SW": SW, "QW": QW, "XW": XW, "MW": MW, "RW": RW, "ZW": 56, "LW": 5,
        "U": acc_model.default_u(SW, G), "BP_NHW": (BP.nmax + 1).bit_length(),
        **{f"BP_{k.upper()}": getattr(BP, k)
@@ -85,8 +86,8 @@ async def write(dut, addr: int, value: int) -> dict[str, int]:
     dut.reg_wr.value = 0
     await ReadOnly()
     pulses = {n: int(getattr(dut, n).value)
-              for n in ("ctl_start", "ctl_abort", "ctl_fifo_clear", "ctl_home", "rec_pop",
-                        "ctl_bp_sweep", "ctl_bp_eval", "bp_w_en")}
+              for n in ("ctl_start", "ctl_record", "ctl_abort", "ctl_fifo_clear", "ctl_home",
+                        "rec_pop", "ctl_bp_sweep", "ctl_bp_eval", "bp_w_en")}
     pulses["writable"] = writable
     await RisingEdge(dut.clk)
     return pulses
@@ -117,7 +118,8 @@ async def writable_map_matches(dut):
         assert int(dut.reg_writable.value) == expect, hex(addr)
         await RisingEdge(dut.clk)
     widths = {"NPOS": PW + 1, "STEP_INT": CW, "WINDOW_N": NW, "STEP_HALF": 16,
-              "STABLE_CLKS": 16, "ENC_FILTER": FW, "ENC_HOME_VALUE": CW, "ADC_LIMIT": DW}
+              "STABLE_CLKS": 16, "ENC_FILTER": FW, "ENC_HOME_VALUE": CW, "ADC_LIMIT": DW,
+              "STATIC_WINDOWS": WINW + 1}
     for reg in regmap.REGISTERS:
         if reg.access != "rw" or reg.name.startswith("BP_"):
             continue
@@ -163,11 +165,11 @@ async def table_access_and_reset(dut):
 @cocotb.test()
 async def ctrl_pulses(dut):
     await reset(dut)
-    for bitname in ("START", "ABORT", "FIFO_CLEAR", "HOME", "BP_SWEEP"):
+    for bitname in ("START", "ABORT", "FIFO_CLEAR", "HOME", "BP_SWEEP", "RECORD"):
         mask = F.bit("CTRL", bitname)
         pulses = await write(dut, A["CTRL"], mask)
         key = {"START": "ctl_start", "ABORT": "ctl_abort", "FIFO_CLEAR": "ctl_fifo_clear",
-               "HOME": "ctl_home", "BP_SWEEP": "ctl_bp_sweep"}
+               "HOME": "ctl_home", "BP_SWEEP": "ctl_bp_sweep", "RECORD": "ctl_record"}
         for name, v in pulses.items():
             if name.startswith("ctl_"):
                 assert v == (name == key[bitname]), (bitname, name)

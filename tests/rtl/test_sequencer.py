@@ -22,14 +22,16 @@ the model, acc_clear / acc_finish / done, the timeout and abort paths.
 
 from __future__ import annotations
 
+import functools
+import operator
 import random
 from dataclasses import dataclass, field
 
 import cocotb
 import pytest
-from cocotb.triggers import FallingEdge
+from cocotb.triggers import FallingEdge, ReadOnly
 from tb import params as dut_params
-from tb import start_clock
+from tb import sim_is_verilator, start_clock
 
 from hdl_runner import rtl_sources, run_block
 from nsfpga.model import sequencer as sm
@@ -37,11 +39,11 @@ from nsfpga.model import sequencer as sm
 PERIOD = 10
 OUTS = ("step", "dir", "integ_start", "integ_nsamp", "pos_index", "pos_count", "pos_flags",
         "busy", "done", "timeout_err", "aborted", "acc_clear", "acc_finish", "target",
-        "in_position")
+        "in_position", "integ_nwin", "recording")
 
 
 def params(dut) -> dict:
-    return dut_params(dut, "CPR", "NW", "PW")
+    return dut_params(dut, "CPR", "NW", "PW", "WINW")
 
 
 @dataclass
@@ -122,7 +124,8 @@ class Bench:
     async def reset(self, count0: int) -> None:
         start_clock(self.dut, PERIOD)
         self.count = count0
-        for name in ("start", "abort", "enc_moved", "enc_illegal", "pos_events", "integ_busy"):
+        for name in ("start", "abort", "enc_moved", "enc_illegal", "pos_events", "integ_busy",
+                     "record", "integ_win_end", "cfg_static_windows"):
             getattr(self.dut, name).value = 0
         self.dut.enc_count.value = count0
         self.dut.rst.value = 1
@@ -300,6 +303,7 @@ def check_seek(tr: Trace, s: int, cfg: Cfg, cpr: int, tol: tuple[int, int] | Non
             assert out[x]["acc_finish"] == 0 and (x == s or out[x]["acc_clear"] == 0), x
         for x in range(s, min(e + 4, len(out))):
             assert out[x]["dir"] == 1 and out[x]["integ_nsamp"] == cfg.window
+            assert out[x]["integ_nwin"] == 1 and out[x]["recording"] == 0
         for x in range(e, min(e + 4, len(out))):
             assert out[x]["busy"] == 0 and out[x]["done"] == 1 and out[x]["step"] == 0
         return res
@@ -646,6 +650,178 @@ async def half_turn_boundary(dut) -> None:
     assert all(t.flags & 1 for t in b.trace.tags[:2])
 
 
+# ------------------------------------------------------------------ static recording
+@dataclass
+class StaticRun:
+    """One static recording on the bench: its window count, when (edges after the record
+    edge) to abort, if at all, and the fake integrator's pace."""
+
+    windows: int
+    abort_at: int | None = None
+    gap_max: int = 4          # edges between window ends: 1 (consecutive) .. gap_max + 1
+    hold_max: int = 12        # edges integ_busy stays high after the last window end
+
+
+async def static_recording(b: Bench, run: StaticRun, p: dict) -> dict:
+    """A static recording against a fake integrator: integ_busy from the edge that takes
+    integ_start, integ_win_end pulses (also on consecutive edges) for each window, busy held
+    a while after the last one, an end at once on integ_stop; encoder motion and events at
+    random. The record command goes in at edge 1 of the log; per edge the inputs, the
+    outputs after the edge before, and the tag (pos_index, pos_flags) at each window end."""
+    d, rng = b.dut, b.rng
+    b.set_cfg(setup(p, 3))
+    d.cfg_window.value = win_n = rng.randrange(1, 1 << p["NW"])
+    d.cfg_static_windows.value = run.windows
+    log: dict = {"inp": [], "out": [], "tags": [], "ends": [], "stop": [], "r": 1,
+                 "window": win_n}
+    ends_left, next_end, hold, busy = run.windows, None, None, 0
+    for edge in range(40 * max(run.windows, 1) + 200):
+        await FallingEdge(d.clk)
+        o = {k: int(getattr(d, k).value) for k in OUTS}
+        log["out"].append(o)
+        i = {"record": int(edge == 1), "abort": int(run.abort_at is not None and
+                                                    edge == 1 + run.abort_at),
+             "moved": int(rng.random() < 0.1), "ill": int(rng.random() < 0.03),
+             "ev": rng.randrange(4) if rng.random() < 0.05 else 0, "win_end": 0}
+        if o["integ_start"]:           # taken at this edge: busy from here
+            busy, next_end = 1, edge + 1 + rng.randrange(run.gap_max + 1)
+        if busy and edge == next_end and ends_left:
+            i["win_end"] = 1
+            log["tags"].append((o["pos_index"], o["pos_flags"]))
+            log["ends"].append(edge)
+            ends_left -= 1
+            next_end = edge + 1 + rng.randrange(run.gap_max + 1)
+            if not ends_left:
+                hold = edge + rng.randrange(1, run.hold_max + 1)
+        if hold is not None and edge >= hold:
+            busy, hold = 0, None
+        i["busy"] = busy
+        b.count = (b.count + i["moved"]) % b.cpr
+        d.rst.value = 0
+        d.record.value = i["record"]
+        d.abort.value = i["abort"]
+        d.enc_count.value = b.count
+        d.enc_moved.value = i["moved"]
+        d.enc_illegal.value = i["ill"]
+        d.pos_events.value = i["ev"]
+        d.integ_busy.value = busy
+        d.integ_win_end.value = i["win_end"]
+        await ReadOnly()
+        log["stop"].append(int(d.integ_stop.value))
+        if log["stop"][-1]:            # the integrator's acquisition ends at this edge
+            ends_left, next_end, hold = 0, None, edge + rng.randrange(4)
+        log["inp"].append(i)
+        if edge > 4 and not o["busy"] and not busy and not i["record"]:
+            break
+    else:
+        raise AssertionError("the recording did not end")
+    await FallingEdge(d.clk)
+    d.record.value = d.abort.value = d.integ_win_end.value = 0
+    return log
+
+
+def static_end(log: dict, run: StaticRun) -> int:
+    """The edge after which the recording is over: an abort edge from r + 1, or the first
+    edge from r + 2 that sees integ_busy low; the record edge itself for 0 windows."""
+    r, inp = log["r"], log["inp"]
+    if run.windows == 0:
+        return r
+    return next(x for x in range(r + 1, len(inp))
+                if inp[x]["abort"] or (x >= r + 2 and not inp[x]["busy"]))
+
+
+def check_static(log: dict, run: StaticRun) -> None:
+    """The recording by the rules: integ_start once, right after the record edge, with
+    integ_nwin = the window count and integ_nsamp = WINDOW_N; recording and busy until the
+    end (static_end); no step, acc_clear or acc_finish; each window's tag as
+    sequencer.static_tags defines it; integ_stop exactly with an abort while recording;
+    done (and aborted) afterwards."""
+    inp, out, r = log["inp"], log["out"], log["r"]
+    moved = [i["moved"] for i in inp]
+    events = [i["ill"] | i["ev"] << 1 for i in inp]
+    want = sm.static_tags(r, log["ends"], moved, events)
+    assert log["tags"] == want, (log["tags"], want)
+    end = static_end(log, run)
+    on = run.windows > 0
+    for x in range(r + 1, min(end + 4, len(out))):
+        o = out[x]                                   # after edge x - 1
+        rec = int(on and x <= end)
+        assert o["recording"] == rec and o["busy"] == rec, (run, x, o)
+        assert o["integ_start"] == int(on and x == r + 1), (x, o)
+        assert o["step"] == 0 and o["acc_clear"] == 0 and o["acc_finish"] == 0, (x, o)
+        assert o["integ_nwin"] == (run.windows if rec else 1), (x, o)
+        assert o["integ_nsamp"] == log["window"], (x, o)
+        if x > end:
+            assert o["done"] == 1 and o["aborted"] == int(on and inp[end]["abort"]), (x, o)
+    assert log["stop"] == [int(on and i["abort"] and r < x <= end)
+                           for x, i in enumerate(inp)]
+    if run.abort_at is None:
+        assert len(log["ends"]) == run.windows
+
+
+async def index_wraps(dut) -> None:
+    """pos_index counts window ends mod 2^16 in a recording: forced to 2^16 - 2 (as if that
+    many windows had ended), the next window ends on consecutive edges take it to
+    2^16 - 1, 0, 1."""
+    d = dut
+    await FallingEdge(d.clk)
+    d.cfg_static_windows.value = 1
+    d.record.value = 1                                 # taken at edge r
+    await FallingEdge(d.clk)
+    d.record.value = 0
+    d.integ_busy.value = 1                             # edge r + 1 takes integ_start
+    await FallingEdge(d.clk)
+    d.pos_index.value = (1 << 16) - 2
+    await FallingEdge(d.clk)
+    d.integ_win_end.value = 1                          # a window end at every edge
+    seen = []
+    for _ in range(4):
+        assert int(d.recording.value) == 1
+        seen.append(int(d.pos_index.value))
+        await FallingEdge(d.clk)
+    assert seen == [(1 << 16) - 2, (1 << 16) - 1, 0, 1], seen
+    d.integ_win_end.value = 0
+    d.integ_busy.value = 0
+    await FallingEdge(d.clk)
+    await FallingEdge(d.clk)
+    assert int(d.recording.value) == 0 and int(d.done.value) == 1
+
+
+@cocotb.test()
+async def static_recordings(dut) -> None:
+    """Static recordings: 1, 2, 3 and many windows (2^WINW in a narrow build), window ends
+    on consecutive edges and further apart, flags per window, abort mid-recording and right
+    after the start, 0 windows; the index field wrapping at 2^16 (index_wraps); a seek after
+    them runs as before."""
+    b, p = await start_bench(dut, 9)
+    winw = p["WINW"]
+    most = 1 << winw
+    runs = [StaticRun(1), StaticRun(2, gap_max=0), StaticRun(3), StaticRun(0),
+            StaticRun(min(40, most), gap_max=2), StaticRun(most if winw <= 6 else 25, gap_max=0),
+            StaticRun(min(30, most), abort_at=17), StaticRun(5, abort_at=1),
+            StaticRun(4, abort_at=2)]
+    flags = 0
+    for run in runs:
+        log = await static_recording(b, run, p)
+        check_static(log, run)
+        flags |= functools.reduce(operator.or_, (f for _, f in log["tags"]), 0)
+        if run.abort_at is not None and run.windows > run.abort_at:
+            assert len(log["ends"]) < run.windows
+    assert flags == 0b1111, bin(flags)       # every flag was raised in some window
+    # the wrap's start is forced into pos_index, an output port: Verilator's top-level
+    # outputs cannot be written from cocotb, so this part runs on Icarus
+    if not sim_is_verilator():
+        await index_wraps(dut)
+    # a seek after the recordings (after quiet clocks the bench's trace sees)
+    for _ in range(40):
+        await b.clock()
+    b.plant = plant_for(p["CPR"], 3)
+    cfg = setup(p, 3)
+    s = await b.seek(cfg)
+    res = check_seek(b.trace, s, cfg, p["CPR"], (0, b.plant.kmax))
+    assert res.kind == "done" and len(res.positions) == 3
+
+
 def test_model_targets() -> None:
     """The model: exact formula = integer accumulator, the step registers sum to one turn
     (to within npos/2 LSB of 2^-32), odd n and non-divisors of CPR."""
@@ -671,7 +847,8 @@ def test_model_targets() -> None:
                     assert (got - want) % cpr in (0, 1, cpr - 1), (cpr, n, c0, got, want)
 
 
-PARAMS = [{"CPR": 3600, "PW": 6, "NW": 8}, {"CPR": 1001, "PW": 4, "NW": 8}, {}]
+PARAMS = [{"CPR": 3600, "PW": 6, "NW": 8, "WINW": 5}, {"CPR": 1001, "PW": 4, "NW": 8, "WINW": 3},
+          {}]
 
 
 @pytest.mark.parametrize("params", PARAMS, ids=["cpr3600", "cpr1001", "default"])

@@ -21,8 +21,8 @@ from dataclasses import dataclass, field
 import cocotb
 import numpy as np
 import pytest
-from cocotb.triggers import FallingEdge, Timer
-from tb import StreamMonitor, params, reset, start_clock
+from cocotb.triggers import FallingEdge, ReadOnly, Timer
+from tb import StreamMonitor, param, params, reset, start_clock
 
 from hdl_runner import rtl_sources, run_block
 from nsfpga.model import integrator as im
@@ -287,14 +287,15 @@ def read(dut) -> dict:
     return out
 
 
-INPUTS = ("start", "n_samples", "tag_in", "cfg_limit", "s_axis_tvalid", "s_axis_tdata",
-          "s_axis_tuser", "enc_count", "m_axis_tready")
+INPUTS = ("start", "n_samples", "cfg_nwin", "tag_in", "cfg_limit", "stop", "s_axis_tvalid",
+          "s_axis_tdata", "s_axis_tuser", "enc_count", "m_axis_tready")
 
 
-async def start(dut, monitors: bool = True) -> StreamMonitor | None:
-    """Clock, reset and (unless told not to) the monitors; returns the m_axis one."""
+async def start(dut, monitors: bool = True, nwin: int = 1) -> StreamMonitor | None:
+    """Clock, reset and (unless told not to) the monitors; returns the m_axis one. The
+    single-window tests run with cfg_nwin = ``nwin`` (1: one window per start)."""
     start_clock(dut, PERIOD)
-    await reset(dut, 3, init={name: 0 for name in INPUTS})
+    await reset(dut, 3, init={name: 0 for name in INPUTS} | {"cfg_nwin": nwin})
     if not monitors:
         return None
     StreamMonitor(dut, "s_axis")
@@ -322,6 +323,7 @@ async def replay(dut, w: Widths, clocks: list[In]) -> list[im.InstrumentRecord]:
         assert out["valid"] == int(ref.state == "out"), f"clock {k}: tvalid {out['valid']}"
         if out["valid"]:
             assert out["rec"] == ref.rec, f"clock {k}: {diff_fields(out['rec'], ref.rec)}"
+            assert int(dut.m_axis_gap.value) == 0, f"clock {k}: gap with one window"
         # drive the inputs of rising edge k+1
         dut.start.value = i.start
         dut.n_samples.value = i.n
@@ -622,6 +624,369 @@ async def large_values_default_widths(dut) -> None:
         await run_plan(dut, w, clocks, ref)
 
 
+# ------------------------------------------------------------------ back-to-back windows
+@dataclass
+class Run:
+    """One start of a multi-window bench: n samples per window, nwin (the cfg_nwin input),
+    and optionally a stop pulse ``stop_at`` clocks after the start clock."""
+
+    n: int
+    nwin: int
+    stop_at: int | None = None
+
+
+class Stream:
+    """Per-clock levels of one handshake line: stretches of a random mode (always, dense,
+    sparse, never for a long gap, alternating), each a few to a few tens of clocks."""
+
+    MODES = {"always": 1.0, "dense": 0.8, "half": 0.5, "sparse": 0.15, "never": 0.0}
+
+    def __init__(self, rng: random.Random, weights: dict[str, float], stretch: int = 30):
+        self.rng, self.weights, self.stretch = rng, weights, stretch
+        self.mode, self.left, self.phase = "always", 0, 0
+
+    def next(self) -> int:
+        rng = self.rng
+        if self.left == 0:
+            self.mode = rng.choices(list(self.weights), list(self.weights.values()))[0]
+            self.left = rng.randrange(1, self.stretch + 1)
+        self.left -= 1
+        if self.mode == "alternate":
+            self.phase ^= 1
+            return self.phase
+        return int(rng.random() < self.MODES[self.mode])
+
+
+@dataclass
+class Clock:
+    """One clock of a multi-window bench: the inputs of its rising edge, and what the DUT
+    showed: ``out`` read before the inputs were driven (after the previous edge), ``pulse``
+    the combinational win_end / win_drop with the inputs applied."""
+
+    inp: dict
+    busy: int = 0
+    valid: int = 0
+    rec: im.InstrumentRecord | None = None
+    gap: int = 0
+    win_end: int = 0
+    win_drop: int = 0
+
+
+def read_rec(dut) -> tuple[im.InstrumentRecord, int]:
+    return read(dut)["rec"], int(dut.m_axis_gap.value)
+
+
+async def run_static(dut, w: Widths, rng: random.Random, runs: list[Run], *,
+                     valid: Stream, ready: Stream, p_spurious: float = 0.05,
+                     gap_max: int = 5, tail: int = 8) -> list[Clock]:
+    """Drive the runs one after the other (each start when the DUT reads idle, after a
+    random gap), with samples and tready from the streams; log every clock."""
+    log: list[Clock] = []
+    enc = Encoder(rng, w.cpr)
+    lims = Limits(rng, w, p_change=0.1)
+    ymask = (1 << w.dw) - 1
+    todo = list(runs)
+    nwin_span = 1 << (w_winw(dut) + 1)
+    started: Run | None = None
+    since = 0           # clocks since the current run's start clock
+    wait = 0
+    idle_tail = 0
+    while True:
+        await FallingEdge(dut.clk)
+        c = Clock(inp={})
+        c.busy, c.valid = int(dut.busy.value), int(dut.m_axis_tvalid.value)
+        if c.valid:
+            c.rec, c.gap = read_rec(dut)
+        i = {"start": 0, "n": 0, "nwin": 0, "stop": 0, "tag": rng.randrange(1 << w.tw),
+             "limit": lims.next(), "valid": valid.next(), "enc": enc.next(None),
+             "ready": ready.next(), "y": 0, "user": 0}
+        if started is not None:
+            since += 1
+            if started.stop_at is not None and since == started.stop_at:
+                i["stop"] = 1
+            # a start the DUT ignores: busy after the last edge (not just the start of the
+            # clock before, which busy shows combinationally)
+            if c.busy and not log[-1].inp["start"] and rng.random() < p_spurious:
+                i["start"], i["n"] = 1, rng.randrange(1 << w.nw)
+                i["nwin"] = rng.randrange(nwin_span)
+        if not c.busy and (not log or not log[-1].inp["start"]):
+            started = None
+            if not todo:
+                idle_tail += 1
+                if idle_tail > tail:
+                    break
+            elif wait == 0:
+                started = todo.pop(0)
+                i["start"], i["n"], i["nwin"] = 1, started.n, started.nwin
+                since, wait = 0, rng.randrange(gap_max + 1)
+            else:
+                wait -= 1
+        if i["valid"]:
+            i["y"] = sample(rng, w, "random", i["limit"])
+            i["user"] = int(rng.random() < 0.25)
+        dut.start.value = i["start"]
+        dut.n_samples.value = i["n"]
+        dut.cfg_nwin.value = i["nwin"]
+        dut.stop.value = i["stop"]
+        dut.tag_in.value = i["tag"]
+        dut.cfg_limit.value = i["limit"]
+        dut.s_axis_tvalid.value = i["valid"]
+        dut.s_axis_tdata.value = i["y"] & ymask
+        dut.s_axis_tuser.value = i["user"]
+        dut.enc_count.value = i["enc"]
+        dut.m_axis_tready.value = i["ready"]
+        await ReadOnly()
+        c.win_end, c.win_drop = int(dut.win_end.value), int(dut.win_drop.value)
+        c.inp = i
+        log.append(c)
+        if len(log) > 200_000:
+            raise AssertionError("the bench did not finish")
+    return log
+
+
+def w_winw(dut) -> int:
+    return param(dut, "WINW")
+
+
+@dataclass
+class Expect:
+    """What one start must give, from the models: its windows' records, the slot's fate of
+    each, and the clocks busy stays high."""
+
+    start: int
+    records: list
+    uses: list
+    ends: list
+    count: int          # windows the start asked for
+    busy_to: int        # busy after the edges start .. busy_to - 1
+    dropped: int
+    beats: tuple[int, int, int] = (0, 0, 0)   # (count, sum y, sum y^2) of the raw beats from
+                                              # the start to the last window's end
+    got: list = field(default_factory=list)   # the DUT's records of this start, in order
+
+
+def expect_runs(log: list[Clock], w: Widths, winw: int) -> list[Expect]:
+    """Every accepted start of the log and what it must give, by the definitions: the beats
+    after the start clock split into windows of N (nsfpga.model.integrator.split_windows),
+    up to the stop edge; each window's record (window_records); the slot's drop rule
+    (slot_schedule). A start is accepted when the previous one is over (busy_to)."""
+    beats = [0]
+    for c in log:
+        beats.append(beats[-1] + c.inp["valid"])
+    ready = [c.inp["ready"] for c in log]
+    out: list[Expect] = []
+    free_from = 0
+    for s, c in enumerate(log):
+        if not c.inp["start"] or s < free_from:
+            continue
+        n, count = c.inp["n"], im.window_count(c.inp["nwin"], winw)
+        stop = next((j for j in range(s + 1, len(log)) if log[j].inp["stop"]), None)
+        taken = []
+        for j in range(s + 1, len(log) if stop is None else stop):
+            if n == 0 or len(taken) == n * count:
+                break
+            if log[j].inp["valid"]:
+                taken.append(j)
+        wins = im.split_windows(len(taken), n, count)
+        ends = [taken[r.stop - 1] for r in wins]
+        if n == 0:
+            acq_end = s
+        elif len(wins) == count:
+            acq_end = ends[-1]
+        else:
+            assert stop is not None, f"start at clock {s}: the log ended inside a window"
+            acq_end = stop
+        tags = [log[e].inp["tag"] for e in ends] if n else [c.inp["tag"]]
+        recs = im.window_records(
+            [log[j].inp["y"] for j in taken], [log[j].inp["user"] for j in taken],
+            [log[j].inp["enc"] for j in taken], n=n, nwin=count, limit=c.inp["limit"],
+            cpr=w.cpr, tstamp=beats[taken[0]] if taken else beats[s],
+            count_at_start=c.inp["enc"], tags=tags, dw=w.dw, nw=w.nw, tsw=w.tsw)
+        recs = recs[:len(ends)] if n else recs
+        if n == 0:
+            a = next((t for t in range(s + 1, len(log)) if ready[t]), None)
+            uses = [im.SlotUse(s - im.FILL_CLOCKS, True, a, False)]
+        else:
+            uses = im.slot_schedule(ends, ready)
+        accepts = [u.accept for u in uses if u.kept]
+        assert None not in accepts, f"start at clock {s}: a record was never taken"
+        busy_to = max([acq_end, *(a for a in accepts)])
+        ys = [log[j].inp["y"] for j in range(s + 1, ends[-1] + 1) if log[j].inp["valid"]] \
+            if ends else []
+        out.append(Expect(s, recs, uses, ends, count, busy_to,
+                          sum(not u.kept for u in uses),
+                          (len(ys), sum(ys), sum(y * y for y in ys))))
+        free_from = busy_to + 1
+    return out
+
+
+def check_static(log: list[Clock], w: Widths, winw: int) -> list[Expect]:
+    """The DUT's log against expect_runs: every beat on m_axis (clock and record, gap flag
+    included), tvalid and busy at every clock, the win_end and win_drop pulses."""
+    exp = expect_runs(log, w, winw)
+    want_beats, want_valid, want_busy = {}, set(), set()
+    want_end, want_drop = set(), set()
+    for x in exp:
+        want_busy.update(range(x.start + 1, x.busy_to + 1))   # read after edges s .. to-1
+        want_end.update(x.ends)
+        for rec, u in zip(x.records, x.uses, strict=True):
+            if u.kept:
+                want_beats[u.accept] = (rec, int(u.gap))
+                want_valid.update(range(u.end + im.FILL_CLOCKS + 1, u.accept + 1))
+            else:
+                want_drop.add(u.end)
+    got_beats = {}
+    for k, c in enumerate(log):
+        start_prev = k > 0 and log[k - 1].inp["start"]
+        assert c.busy == int(k in want_busy or bool(start_prev)), f"clock {k}: busy {c.busy}"
+        assert c.valid == int(k in want_valid), f"clock {k}: tvalid {c.valid}"
+        assert c.win_end == int(k in want_end), f"clock {k}: win_end {c.win_end}"
+        assert c.win_drop == int(k in want_drop), f"clock {k}: win_drop {c.win_drop}"
+        if c.valid and c.inp["ready"]:
+            got_beats[k] = (c.rec, c.gap)
+    assert sorted(got_beats) == sorted(want_beats)
+    for k, (rec, gap) in got_beats.items():
+        want, want_gap = want_beats[k]
+        assert rec == want, f"beat at clock {k}: {diff_fields(rec, want)}"
+        assert gap == want_gap, f"beat at clock {k}: gap {gap}"
+    for x in exp:
+        x.got = [got_beats[u.accept][0] for u in x.uses if u.kept]
+    return exp
+
+
+async def static_bench(dut, runs: list[Run], seed: int, valid: dict, ready: dict,
+                       **kw) -> list[Expect]:
+    w = widths(dut)
+    await start(dut)
+    rng = random.Random(seed)
+    log = await run_static(dut, w, rng, runs, valid=Stream(rng, valid),
+                           ready=Stream(rng, ready), **kw)
+    return check_static(log, w, w_winw(dut))
+
+
+def accounting(exp: list[Expect], w: Widths) -> None:
+    """Every sample in exactly one window, from the DUT's records alone: the stamps of a
+    start's records step by a whole number of windows of N (a dropped window leaves a hole
+    of exactly N, never an overlap), and when none was dropped and none cut short the sums
+    over its records equal those over every sample beat from the start to the last window's
+    end (count, sum y, sum y^2)."""
+    for x in exp:
+        n = x.got[0].n if x.got else 0
+        if not n:
+            continue
+        t0 = x.got[0].tstamp
+        ks = [k for k, u in enumerate(x.uses) if u.kept]   # the window number of each
+        assert ks[0] == 0 and len(ks) == len(x.got)
+        for k, rec in zip(ks, x.got, strict=True):
+            assert rec.n == n and rec.tstamp == (t0 + k * n) % (1 << w.tsw), (x.start, k, rec)
+        if not x.dropped and len(x.ends) == x.count:
+            got = (sum(r.n for r in x.got), sum(r.sum for r in x.got),
+                   sum(r.sumsq for r in x.got))
+            assert got == x.beats, (x.start, got, x.beats)
+
+
+@cocotb.test()
+async def back_to_back_windows(dut) -> None:
+    """Many starts of many windows (N = 1, 2, odd, even, up to 12; nwin 0 .. 12 or the
+    largest), samples on consecutive clocks, in bursts and after long gaps, tready with
+    long stalls that force drops: every record, its gap flag, its beat clock, tvalid, busy
+    and the win_end / win_drop pulses against the models."""
+    w = widths(dut)
+    rng = random.Random(31 + w.nw)
+    nmax, wmax = (1 << w.nw) - 1, 1 << w_winw(dut)
+    runs = [Run(1, 5), Run(2, 4), Run(3, 3), Run(4, 1), Run(0, 3), Run(5, 0)]
+    runs += [Run(min(nmax, rng.choice((1, 2, 3, 4, 5, 6, 7, 8, 11, 12))),
+                 min(wmax, rng.randrange(2, 13))) for _ in range(22)]
+    exp = await static_bench(dut, runs, 7, valid={"always": 2, "dense": 2, "half": 1,
+                                                  "sparse": 1, "never": 1, "alternate": 1},
+                             ready={"always": 4, "dense": 2, "half": 1, "never": 2})
+    accounting(exp, w)
+    kept = [u for x in exp for u in x.uses if u.kept]
+    assert sum(x.dropped for x in exp) >= 5 and any(u.gap for u in kept)
+    assert sum(len(x.records) for x in exp) >= min(120, 3 * len(runs))
+
+
+@cocotb.test()
+async def every_clock_a_sample(dut) -> None:
+    """A sample in every clock and tready always high: N >= 3 loses no window (a record
+    leaves every 3 clocks at most), N = 1 and 2 keep exactly what the slot rule allows."""
+    w = widths(dut)
+    nmax, wmax = (1 << w.nw) - 1, 1 << w_winw(dut)
+    runs = [Run(min(nmax, n), min(wmax, 9)) for n in (1, 2, 3, 4, 7)]
+    exp = await static_bench(dut, runs, 8, valid={"always": 1}, ready={"always": 1})
+    accounting(exp, w)
+    for x in exp:
+        if x.records[0].n >= 3:
+            assert x.dropped == 0
+    assert exp[0].dropped > 0
+
+
+@cocotb.test()
+async def stop_in_every_phase(dut) -> None:
+    """stop while a window fills, in the clock of a window's last sample, while a record
+    completes and while one waits: the window in progress leaves no record and no win_end,
+    earlier ones still go out, busy falls, and the next start runs normally."""
+    w = widths(dut)
+    nmax, wmax = (1 << w.nw) - 1, 1 << w_winw(dut)
+    rng = random.Random(41)
+    runs = []
+    for _ in range(24):
+        n = min(nmax, rng.randrange(1, 7))
+        runs.append(Run(n, min(wmax, rng.randrange(2, 9)), stop_at=rng.randrange(1, 30)))
+        if rng.random() < 0.3:
+            runs.append(Run(min(nmax, 3), min(wmax, 2)))
+    exp = await static_bench(dut, runs, 9, valid={"always": 3, "half": 1, "dense": 1},
+                             ready={"always": 2, "never": 1, "half": 1}, p_spurious=0.0)
+    accounting(exp, w)
+    assert len(exp) == len(runs)
+    assert sum(len(x.ends) < x.count for x in exp) >= 10
+
+
+@cocotb.test()
+async def largest_window_count(dut) -> None:
+    """cfg_nwin = 2^WINW gives exactly 2^WINW windows and larger values wrap as documented
+    (simulated in full for a narrow WINW). With the default WINW = 20 (2^20 windows, too
+    long to simulate with a check per clock) the latched count is read from the block and,
+    after a few windows, forced down to end the start: the counter has all WINW bits and
+    counts every window end down to the last."""
+    w = widths(dut)
+    winw = w_winw(dut)
+    nmax = (1 << w.nw) - 1
+    if winw <= 6:
+        runs = [Run(1, 1 << winw), Run(min(nmax, 3), 1 << winw), Run(min(nmax, 2), 0),
+                Run(min(nmax, 3), (1 << winw) + 3), Run(1, (1 << (winw + 1)) - 1)]
+        exp = await static_bench(dut, runs, 10, valid={"always": 3, "dense": 1},
+                                 ready={"always": 1}, p_spurious=0.0)
+        assert [len(x.ends) for x in exp] == [1 << winw, 1 << winw, 1, 3, (1 << winw) - 1]
+        accounting(exp, w)
+        return
+    await start(dut)
+    await FallingEdge(dut.clk)
+    n = 3
+    dut.start.value, dut.n_samples.value, dut.cfg_nwin.value = 1, n, 1 << winw
+    dut.m_axis_tready.value = 1
+    await FallingEdge(dut.clk)
+    dut.start.value = 0
+    assert int(dut.win_left.value) == (1 << winw) - 1
+    dut.s_axis_tvalid.value = 1                   # a sample every clock from here on
+    ends = 0
+    for _ in range(5 * n):
+        await ReadOnly()
+        ends += int(dut.win_end.value)
+        await FallingEdge(dut.clk)
+    assert ends == 5 and int(dut.win_left.value) == (1 << winw) - 1 - 5
+    dut.win_left.value = 1                        # two windows left: this one and one more
+    clocks = 0
+    while int(dut.busy.value):
+        await ReadOnly()
+        ends += int(dut.win_end.value)
+        await FallingEdge(dut.clk)
+        clocks += 1
+        assert clocks < 20 * n
+    assert ends == 7 and int(dut.win_left.value) == 0
+    dut.s_axis_tvalid.value = 0
+
+
 def test_model_widths() -> None:
     """The model's widths hold the extremes for every (DW, NW); SW is the least that
     holds the largest window at full scale."""
@@ -700,9 +1065,9 @@ def test_model_empty_window() -> None:
 
 PARAMS = [
     {},
-    {"DW": 8, "NW": 6, "TW": 8, "CPR": 1001, "TSW": 7},
-    {"DW": 16, "NW": 10, "TW": 16, "CPR": 4096, "TSW": 9},
-    {"DW": 4, "NW": 3, "TW": 4, "CPR": 3, "TSW": 4},
+    {"DW": 8, "NW": 6, "TW": 8, "CPR": 1001, "TSW": 7, "WINW": 5},
+    {"DW": 16, "NW": 10, "TW": 16, "CPR": 4096, "TSW": 9, "WINW": 3},
+    {"DW": 4, "NW": 3, "TW": 4, "CPR": 3, "TSW": 4, "WINW": 2},
 ]
 
 

@@ -46,7 +46,7 @@ class Value(NamedTuple):
 
 
 ID_MAGIC = 0x4E534647
-VERSION = 0x00020000
+VERSION = 0x00020001
 NREGS = 128
 RECORD_WORDS = 17
 
@@ -77,6 +77,7 @@ REG_INDEX_TIMEOUT = 0x17
 REG_ENC_FILTER = 0x18
 REG_ENC_HOME_VALUE = 0x19
 REG_ADC_LIMIT = 0x1A
+REG_STATIC_WINDOWS = 0x1B
 REG_REC_POP = 0x21
 REG_BP_CAPS = 0x22
 REG_BP_CAPS2 = 0x23
@@ -160,7 +161,7 @@ REGISTERS: tuple[Register, ...] = (
         Field('MAGIC', 0, 32, 'r', False, 'info.id', 0x4E534647, None, None, ''),
     )),
     Register('VERSION', 0x01, 'r', 'Core version, major << 16 | minor', (
-        Field('MINOR', 0, 16, 'r', False, 'info.version', 0x0, None, None, 'Minor version'),
+        Field('MINOR', 0, 16, 'r', False, 'info.version', 0x1, None, None, 'Minor version'),
         Field('MAJOR', 16, 16, 'r', False, 'info.version', 0x2, None, None, 'Major version'),
     )),
     Register('CLK_HZ', 0x02, 'r', 'Core clock frequency in Hz (build parameter)', (
@@ -192,12 +193,13 @@ REGISTERS: tuple[Register, ...] = (
         Field('FIFO_CLEAR', 2, 1, 'w', False, None, 0x0, None, None, 'Empty the record FIFO'),
         Field('HOME', 3, 1, 'w', False, None, 0x0, None, None, 'Arm homing: the next index sets the count to ENC_HOME_VALUE'),
         Field('BP_SWEEP', 4, 1, 'w', False, None, 0x0, None, None, 'Sweep the network over the grid into the accumulator (ignored during a seek)'),
+        Field('RECORD', 5, 1, 'w', False, None, 0x0, None, None, 'Start a static recording: STATIC_WINDOWS windows back to back, the turntable held (START wins when both are set)'),
     )),
     Register('STATUS', 0x09, 'r', 'Sequencer, accumulator and network state', (
-        Field('BUSY', 0, 1, 'r', False, None, None, None, None, 'A seek is running'),
-        Field('DONE', 1, 1, 'r', False, None, None, None, None, 'The last seek ended (for any reason)'),
+        Field('BUSY', 0, 1, 'r', False, None, None, None, None, 'A seek or static recording is running'),
+        Field('DONE', 1, 1, 'r', False, None, None, None, None, 'The last seek or recording ended (for any reason)'),
         Field('TIMEOUT', 2, 1, 'r', False, None, None, None, None, 'The last seek stopped: a position was not reached in time'),
-        Field('ABORTED', 3, 1, 'r', False, None, None, None, None, 'The last seek was aborted'),
+        Field('ABORTED', 3, 1, 'r', False, None, None, None, None, 'The last seek or recording was aborted'),
         Field('HEADING_VALID', 4, 1, 'r', False, None, None, None, None, "HEADING and MAG hold the last seek's result"),
         Field('ACC_BUSY', 5, 1, 'r', False, None, None, None, None, 'The accumulator is working'),
         Field('ACC_OVERFLOW', 6, 1, 'r', False, None, None, None, None, 'More records than the accumulator holds (2^PW)'),
@@ -257,6 +259,9 @@ REGISTERS: tuple[Register, ...] = (
     )),
     Register('ADC_LIMIT', 0x1A, 'rw', 'Out-of-range threshold: samples with |y| > ADC_LIMIT are counted', (
         Field('LIMIT', 0, 32, 'rw', False, None, None, '(1 << (DW - 1)) - 1', 'DW', ''),
+    )),
+    Register('STATIC_WINDOWS', 0x1B, 'rw', 'Windows of a static recording (CTRL.RECORD), back to back, 1 .. 2^WINW; 0 ends it at once', (
+        Field('N', 0, 32, 'rw', False, None, 0x0, None, 'WINW + 1', ''),
     )),
     Register('REC_POP', 0x21, 'w', "Write the head record's index to remove it", (
         Field('INDEX', 0, 16, 'w', False, None, None, None, None, ''),
@@ -360,8 +365,10 @@ REGISTERS: tuple[Register, ...] = (
         Field('FLAG_OUT_OF_RANGE', 5, 1, 'r', False, 'record.flags', None, None, None, 'Samples beyond ADC_LIMIT in the window'),
         Field('FLAG_RESIDUAL', 6, 1, 'r', False, 'record.flags', None, None, None, 'REC_15/16 hold the residual against the loaded network'),
         Field('FLAG_BP_SAT', 7, 1, 'r', False, 'record.flags', None, None, None, "The network's output saturated at this angle"),
-        Field('FLAGS_SPARE', 8, 8, 'r', False, 'record.flags', None, None, None, 'Spare flag bits (0 in this core)'),
-        Field('INDEX', 16, 16, 'r', False, 'record.index', None, None, None, 'Position index'),
+        Field('FLAG_STATIC', 8, 1, 'r', False, 'record.flags', None, None, None, 'A window of a static recording (CTRL.RECORD): not accumulated'),
+        Field('FLAG_DROPPED', 9, 1, 'r', False, 'record.flags', None, None, None, 'Static recording: windows before this one were dropped (the record path was full)'),
+        Field('FLAGS_SPARE', 10, 6, 'r', False, 'record.flags', None, None, None, 'Spare flag bits (0 in this core)'),
+        Field('INDEX', 16, 16, 'r', False, 'record.index', None, None, None, 'Position index (a static recording: the window number mod 2^16)'),
     )),
     Register('REC_1', 0x42, 'r', 'Head record: encoder count at the window centre', (
         Field('ENCODER', 0, 32, 'r', False, 'record.encoder', None, None, 'CW', ''),
@@ -541,8 +548,8 @@ VALUES: tuple[Value, ...] = (
     Value('acc.n', False, 32, (('ACC_N', 'WORD'),), 'PW + 1', 'Records accumulated'),
     Value('acc.heading_raw', False, 32, (('HEADING', 'WORD'),), None, 'On-chip heading atan2(Y, X), 2^32 = 360 deg'),
     Value('acc.magnitude', False, 96, (('MAG0', 'WORD'), ('MAG1', 'WORD'), ('MAG2', 'WORD'),), 'MW', 'K |(X, Y)|'),
-    Value('record.flags', False, 16, (('REC_0', 'FLAG_MOVED'), ('REC_0', 'FLAG_ILLEGAL'), ('REC_0', 'FLAG_INDEX_ERR'), ('REC_0', 'FLAG_OVERRUN'), ('REC_0', 'FLAG_SATURATED'), ('REC_0', 'FLAG_OUT_OF_RANGE'), ('REC_0', 'FLAG_RESIDUAL'), ('REC_0', 'FLAG_BP_SAT'), ('REC_0', 'FLAGS_SPARE'),), None, 'The fields FLAG_MOVED .. FLAGS_SPARE of REC_0'),
-    Value('record.index', False, 16, (('REC_0', 'INDEX'),), None, 'Position index'),
+    Value('record.flags', False, 16, (('REC_0', 'FLAG_MOVED'), ('REC_0', 'FLAG_ILLEGAL'), ('REC_0', 'FLAG_INDEX_ERR'), ('REC_0', 'FLAG_OVERRUN'), ('REC_0', 'FLAG_SATURATED'), ('REC_0', 'FLAG_OUT_OF_RANGE'), ('REC_0', 'FLAG_RESIDUAL'), ('REC_0', 'FLAG_BP_SAT'), ('REC_0', 'FLAG_STATIC'), ('REC_0', 'FLAG_DROPPED'), ('REC_0', 'FLAGS_SPARE'),), None, 'The fields FLAG_MOVED .. FLAGS_SPARE of REC_0'),
+    Value('record.index', False, 16, (('REC_0', 'INDEX'),), None, 'Position index (a static recording: the window number mod 2^16)'),
     Value('record.encoder', False, 32, (('REC_1', 'ENCODER'),), 'CW', 'Head record: encoder count at the window centre'),
     Value('record.spread', False, 32, (('REC_2', 'SPREAD'),), 'CW', 'Head record: encoder spread (max - min) over the window'),
     Value('record.n', False, 32, (('REC_3', 'N'),), 'NW', 'Head record: samples N'),

@@ -134,3 +134,86 @@ def to_unsigned(value: int, bits: int) -> int:
     if not -(1 << (bits - 1)) <= value < 1 << bits:
         raise ValueError(f"{value} does not fit {bits} bits")
     return value & ((1 << bits) - 1)
+
+
+# ------------------------------------------------------------------ back-to-back windows
+FILL_CLOCKS = 2  # SQ_LAT: a record is on m_axis 2 clocks after its window's last sample
+
+
+def split_windows(nbeats: int, n: int, nwin: int) -> list[range]:
+    """Beat numbers (0-based, counted from the first beat after the start) of each window
+    of a start with windows of ``n`` samples, ``nwin`` of them (0 and 1: one), when
+    ``nbeats`` beats were taken: window k holds beats k n .. (k + 1) n - 1, back to back,
+    and only complete windows count (the beats of one cut short by a stop are in none).
+    Every beat is in at most one window; N = 0 gives no window of samples (its record is
+    the empty one, made at the start)."""
+    if n < 0 or nwin < 0 or nbeats < 0:
+        raise ValueError("negative count")
+    if n == 0:
+        return []
+    full = min(max(nwin, 1), nbeats // n)
+    return [range(k * n, (k + 1) * n) for k in range(full)]
+
+
+def window_count(nwin: int, winw: int) -> int:
+    """Windows a start gives for cfg_nwin = ``nwin`` (a u(WINW + 1) input): 0 and 1 give
+    one, 2^WINW at most; a larger value gives ((nwin - 1) mod 2^WINW) + 1."""
+    if not 0 <= nwin < 1 << (winw + 1):
+        raise ValueError(f"cfg_nwin {nwin} outside u{winw + 1}")
+    return 1 if nwin == 0 else ((nwin - 1) % (1 << winw)) + 1
+
+
+@dataclass(frozen=True)
+class SlotUse:
+    """What the output slot did with one window's record (clock numbers as the caller's)."""
+
+    end: int            # the clock of the window's last sample
+    kept: bool          # the record went out (False: dropped, the slot was not free)
+    accept: int | None  # the clock whose rising edge took it (tvalid && tready)
+    gap: bool           # windows were dropped between the previous record kept and this one
+
+
+def slot_schedule(ends: Sequence[int], ready: Sequence[int], fill: int = FILL_CLOCKS,
+                  ) -> list[SlotUse]:
+    """The drop rule of the one-record output slot, from its definition.
+
+    ``ends`` are the clocks (increasing) at whose rising edge each window's last sample is
+    taken, ``ready`` m_axis_tready at each clock. A kept window that ended at clock e is on
+    m_axis from clock e + fill + 1 until the first clock a >= e + fill + 1 with ready (the
+    beat). The slot is free at clock t unless a kept record ended before t and leaves after
+    t (e < t < a); a window whose end finds it not free is dropped, and the next record kept
+    says so (gap). A record still waiting past the end of ``ready`` has accept None."""
+    out: list[SlotUse] = []
+    leaves: int | None = -1  # the beat clock of the last record kept (None: never)
+    gap = False
+    for e in ends:
+        if out and e <= out[-1].end:
+            raise ValueError("window ends must increase")
+        if leaves is None or e < leaves:  # e > the last kept end, so this is e < a
+            out.append(SlotUse(e, False, None, False))
+            gap = True
+            continue
+        leaves = next((t for t in range(e + fill + 1, len(ready)) if ready[t]), None)
+        out.append(SlotUse(e, True, leaves, gap))
+        gap = False
+    return out
+
+
+def window_records(samples: Sequence[int], sat: Sequence[int], counts: Sequence[int], *,
+                   n: int, nwin: int, limit: int, cpr: int, tstamp: int, count_at_start: int,
+                   tags: Sequence[int], dw: int = 24, nw: int = 20, tsw: int = 48,
+                   ) -> list[InstrumentRecord]:
+    """The records of one start's back-to-back windows (:func:`split_windows`), kept or
+    not, from the per-beat inputs of the beats it took (y, saturated flag, encoder count
+    with each). ``tstamp`` is the number of beats since reset before the first of them,
+    so window k's stamp is tstamp + k n; ``tags`` the tag with each window's last sample
+    (with the start for N = 0, which gives the one empty record)."""
+    if n == 0:
+        return [instrument_window([], [], [], limit=limit, cpr=cpr, tstamp=tstamp,
+                                  count_at_start=count_at_start, dw=dw, nw=nw, tsw=tsw,
+                                  tag=tags[0])]
+    return [instrument_window(samples[r.start:r.stop], sat[r.start:r.stop],
+                              counts[r.start:r.stop], limit=limit, cpr=cpr,
+                              tstamp=tstamp + r.start, count_at_start=count_at_start,
+                              dw=dw, nw=nw, tsw=tsw, tag=tags[k])
+            for k, r in enumerate(split_windows(len(samples), n, nwin))]

@@ -58,3 +58,34 @@ def arrived(target: int, count: int, cpr: int) -> bool:
     """The sequencer's in-place test: d = (target - count) mod CPR is 0 or >= CPR/2."""
     d = (target - count) % cpr
     return d == 0 or 2 * d >= cpr
+
+
+# ------------------------------------------------------------------ static recording
+INDEX_BITS = 16  # the record's index field: a static window's number mod 2^16
+
+
+def static_tags(record_edge: int, ends: list[int], moved: list[int],
+                events: list[int]) -> list[tuple[int, int]]:
+    """The tag (index, flags) of each window of a static recording, by the definition.
+
+    ``record_edge`` is the clock edge that took the record command, ``ends`` the edges with
+    each window's last sample (increasing), ``moved`` and ``events`` the encoder's moved
+    level and the event bits (bit 0 illegal transition, bit 1 index error, bit 2 ADC
+    overrun) at every edge. Window k's index is k mod 2^16; its flags are MOVED (bit 0) and
+    the events (bits 1..3) over the edges from the previous window's end (window 0: from
+    the record edge, MOVED from the edge after it) up to the edge before its own end, so
+    each edge's events belong to exactly one window."""
+    out = []
+    lo = record_edge
+    for k, e in enumerate(ends):
+        if e <= lo:
+            raise ValueError("window ends must follow the record edge and increase")
+        ev = 0
+        mv = 0
+        for x in range(lo, e):
+            ev |= events[x]
+            if k > 0 or x > record_edge:
+                mv |= moved[x]
+        out.append((k % (1 << INDEX_BITS), (ev & 0b111) << 1 | mv))
+        lo = e
+    return out
