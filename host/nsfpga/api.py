@@ -3,8 +3,10 @@
 
 Open an instrument (a serial port, ``socket://HOST:PORT`` or the simulated instrument),
 identify it, run a seek with a :class:`~nsfpga.options.SeekPlan` and get a
-:class:`SeekResult` (records, fit, on-chip values, the report); load a records CSV, fit it
-with a chosen estimator; train a BP network and load it into the core::
+:class:`SeekResult` (records, fit, on-chip values, the report), or a static recording with
+a :class:`~nsfpga.options.RecordPlan` (:class:`RecordResult`, then
+:func:`allan_deviation`); load a records CSV, fit it with a chosen estimator; train a BP
+network and load it into the core::
 
     from nsfpga.api import Instrument, SeekPlan, SimOptions
 
@@ -18,6 +20,7 @@ See docs/python-api.md. The CLI (:mod:`nsfpga.cli`) is a thin layer over this mo
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -26,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from nsfpga.driver import record as recording
 from nsfpga.driver import seek as acquisition
 from nsfpga.driver.device import Device, DeviceInfo, Record
 from nsfpga.driver.transport import open_port
@@ -41,8 +45,10 @@ from nsfpga.model import angle as angle_model
 from nsfpga.model import bp
 from nsfpga.options import (
     DEFAULT_BAUD,
+    MAX_WINDOW_SAMPLES,
     BpOptions,
     Connection,
+    RecordPlan,
     SeekPlan,
     SimOptions,
     check_method,
@@ -52,10 +58,19 @@ from nsfpga.sim.scenario import Scenario, ScenarioInfo, list_scenarios, load_sce
 Progress = Callable[[str], None]
 
 __all__ = [
-    "BpOptions", "Connection", "FitResult", "Instrument", "Scenario", "ScenarioInfo",
-    "SeekInterrupted", "SeekPlan", "SeekResult", "SimOptions", "TrainedNetwork", "fit_records",
-    "list_scenarios", "load_records", "load_scenario", "read_weights", "train_network",
+    "AllanResult", "BpOptions", "Connection", "FitResult", "Instrument", "RecordInterrupted",
+    "RecordPlan", "RecordResult", "Scenario", "ScenarioInfo", "SeekInterrupted", "SeekPlan",
+    "SeekResult", "SimOptions", "TrainedNetwork", "allan_deviation", "fit_records",
+    "list_scenarios", "load_records", "load_scenario", "read_weights", "record_sim_options",
+    "train_network",
 ]
+
+# A static recording on the simulated instrument: each window this many clocks long (48
+# SPI samples of 256 clocks, 12 sigma-delta samples of 1024), enough for the host to read
+# one record over the simulator's UART (950 bits at 8 clocks a bit) while the next window
+# fills, with room for the host's own latency (docs/scenarios.md, "Static recording").
+RECORD_SIM_WINDOW_CLKS = 12_288
+RECORD_LINK_MARGIN = 1.3  # a window must last this many record read-outs over the link
 
 
 def _quiet(_msg: str) -> None:
@@ -67,6 +82,16 @@ class SeekInterrupted(KeyboardInterrupt):
 
     def __init__(self, records_file: Path, records_kept: int) -> None:
         super().__init__(f"interrupted; {records_kept} records kept in {records_file}")
+        self.records_file = records_file
+        self.records_kept = records_kept
+
+
+class RecordInterrupted(KeyboardInterrupt):
+    """Ctrl-C during a static recording: the core was told to abort, the windows so far are
+    kept."""
+
+    def __init__(self, records_file: Path, records_kept: int) -> None:
+        super().__init__(f"interrupted; {records_kept} windows kept in {records_file}")
         self.records_file = records_file
         self.records_kept = records_kept
 
@@ -118,6 +143,52 @@ class FitResult:
         return self.fit.heading_deg
 
 
+@dataclass
+class RecordResult:
+    """One static recording: where its windows went, how many, how it ended.
+
+    ``report`` is the dict that ``nsfpga record --json`` prints: records_file, windows
+    (received), duration_s (their instrument seconds), window_s, window_samples, dropped,
+    complete, source, and on the simulated instrument the scenario and the truth of its
+    gyro terms. ``ok``: complete with every window back to back (what
+    :func:`allan_deviation` needs).
+    """
+
+    records_file: Path
+    windows: int
+    windows_planned: int
+    window_s: float
+    window_samples: int
+    dropped: int
+    complete: bool
+    reason: str
+    source: str
+    wall_s: float
+    report: dict[str, Any] = field(default_factory=dict)
+    truth: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def duration_s(self) -> float:
+        """Instrument seconds of the windows received."""
+        return self.windows * self.window_s
+
+    @property
+    def ok(self) -> bool:
+        return self.complete and self.dropped == 0 and self.windows == self.windows_planned
+
+
+def record_sim_options(window_s: float | None = None, **kwargs: Any) -> SimOptions:
+    """SimOptions for a static recording on the simulated instrument: windows of
+    ``window_s`` instrument seconds (None: the scenario's) that are RECORD_SIM_WINDOW_CLKS
+    clocks long, so that the host can keep up; ``kwargs`` are SimOptions' other fields
+    (scenario, seed, noise_mv, adc, ...)."""
+    from nsfpga.sim.instrument import SimProfile
+
+    adc = kwargs.get("adc", "spi")
+    samples = max(1, RECORD_SIM_WINDOW_CLKS // SimProfile(adc_frontend=adc).sample_period_clks)
+    return SimOptions(window_s=window_s, window_samples=samples, **kwargs)
+
+
 # ------------------------------------------------------------------------ instrument
 
 class Instrument:
@@ -160,11 +231,11 @@ class Instrument:
                 link = open_port(connection.port, connection.baud)
                 closers.append(link)
                 return cls(Device(link), source="serial", closers=closers, progress=say)
-            from nsfpga.sim.instrument import SimProfile, SimulatedInstrument
+            from nsfpga.sim.instrument import SimulatedInstrument
 
             opts = sim or SimOptions()
-            instrument = SimulatedInstrument.from_scenario(
-                opts.world(), SimProfile(adc_frontend=opts.adc), progress=say)
+            instrument = SimulatedInstrument.from_scenario(opts.world(), opts.profile(),
+                                                           progress=say)
             closers.append(instrument)
             instrument.start()
             link = open_port(instrument.port, connection.baud)
@@ -223,8 +294,8 @@ class Instrument:
         if use_sim:
             from nsfpga.sim.instrument import SimProfile
 
-            adc = self._sim.adc if self._sim is not None else "spi"
-            timing = acquisition.sim_timing(SimProfile(adc_frontend=adc), info, plan.positions)
+            profile = self._sim.profile() if self._sim is not None else SimProfile()
+            timing = acquisition.sim_timing(profile, info, plan.positions)
         else:
             timing = acquisition.instrument_timing(plan, info)
         acquisition.configure(self.device, info, plan.positions, timing)
@@ -287,6 +358,125 @@ class Instrument:
             report["error_arcsec"] = wrap_deg_diff(report["heading_deg"],
                                                    result.truth["heading_deg"]) * 3600.0
         result.report, result.fit, result.network = report, fit, net
+
+    # -------------------------------------------------------------------- static recording
+    def record(self, plan: RecordPlan, *, save: str | Path | None = None,
+               progress: Progress | None = None) -> RecordResult:
+        """Record windows back to back with the turntable held (CTRL.RECORD) for at least
+        ``plan.duration_s`` instrument seconds.
+
+        The windows go to a CSV in ``save`` (default: the user data folder) as they arrive:
+        a seek's records format whose header says ``mode=static`` and carries ``window_s``
+        and, where known, ``scale_v_per_deg_h``, for :func:`allan_deviation`; the index
+        column is the window number, t_s the window's start in instrument seconds. A real
+        instrument's window is round(window_s x plan.sample_rate_hz) samples (default
+        0.5 s); the simulated instrument's is the samples its ADC makes in window_s (its
+        rate is SimOptions' window_samples / window_s; None: one of its windows). A window
+        the host cannot read before the next ends is refused (InputError), on the serial
+        link's speed or the simulator's UART; open the simulated instrument with
+        :func:`record_sim_options`. A recording that is cut off returns with ``complete``
+        False and its windows kept; Ctrl-C aborts the core's recording and raises
+        :class:`RecordInterrupted`.
+        """
+        say = progress or self._progress
+        info = self.info
+        recording.check_core(info)
+        timing, meta = self._record_timing(plan)
+        writer = RecordWriter(self.source, cpr=info.cpr, adc_fs_v=info.adc_fs_v,
+                              adc_bits=info.sample_width, folder=save, meta=meta,
+                              prefix="record")
+        say(f"record: {timing.windows} windows of {timing.window_s:g} s "
+            f"({timing.window_samples} samples), records -> {writer.path}")
+        t0 = time.monotonic()
+        try:
+            recording.configure_record(self.device, info, timing)
+            got = recording.run_record(self.device, info, timing, writer, say)
+        except KeyboardInterrupt:
+            writer.finish("incomplete: interrupted", windows_received=writer.rows_written)
+            raise RecordInterrupted(writer.path, writer.rows_written) from None
+        except BaseException as exc:
+            writer.finish(f"incomplete: {exc}")
+            raise
+        wall = time.monotonic() - t0
+        if not got.complete:
+            status = f"incomplete: {got.reason}"
+        elif got.dropped:
+            status = (f"incomplete: {got.dropped} of {timing.windows} windows dropped (the "
+                      "host did not read the records as fast as the windows came)")
+        else:
+            status = "complete"
+        writer.finish(status, windows_received=got.windows, dropped=got.dropped,
+                      wall_s=round(wall, 3))
+        result = RecordResult(records_file=writer.path, windows=got.windows,
+                              windows_planned=timing.windows, window_s=timing.window_s,
+                              window_samples=timing.window_samples, dropped=got.dropped,
+                              complete=got.complete, reason=got.reason, source=self.source,
+                              wall_s=wall, truth=self.truth)
+        result.report = {
+            "records_file": str(writer.path), "windows": got.windows,
+            "duration_s": result.duration_s, "window_s": timing.window_s,
+            "window_samples": timing.window_samples, "windows_planned": timing.windows,
+            "dropped": got.dropped, "flagged_windows": got.flagged,
+            "complete": got.complete and not got.dropped, "status": status,
+            "source": self.source, "wall_s": wall,
+            "windows_per_s": got.windows / wall if wall > 0 else None,
+            **{k: v for k, v in meta.items()
+               if k in ("scenario", "sample_rate_hz", "scale_v_per_deg_h") or
+               k.startswith("truth_")}}
+        if not got.complete:
+            result.report["reason"] = got.reason
+        return result
+
+    def _record_timing(self, plan: RecordPlan) -> tuple[recording.RecordTiming, dict[str, Any]]:
+        """The recording's windows in the core's samples, and the records file's header."""
+        meta: dict[str, Any] = {"mode": "static"}
+        scale = plan.scale_v_per_deg_h
+        sim = self.simulator
+        if sim is not None:
+            world, profile = sim.scenario, sim.profile
+            rate = profile.window_samples / world.turntable.window_s
+            window_s = world.turntable.window_s if plan.window_s is None else plan.window_s
+            samples = max(1, round(window_s * rate))
+            clks = samples * profile.sample_period_clks
+            need = recording.RECORD_LINK_BITS * profile.clks_per_bit * RECORD_LINK_MARGIN
+            if clks < need:
+                raise InputError(
+                    f"a window of {window_s:g} s is {samples} samples of the simulated "
+                    f"instrument ({clks} clocks), shorter than the {need:.0f} clocks the host "
+                    "needs to read a record over its UART: open it with "
+                    "record_sim_options(window_s=...)")
+            wall = 30.0
+            if scale is None:
+                scale = world.gyro.scale_v_per_deg_h
+            meta["scenario"] = world.name
+            meta["truth_arw_deg_rt_h"] = (world.noise_mv * 1e-3 / world.gyro.scale_v_per_deg_h
+                                          * math.sqrt(world.turntable.window_s) / 60.0)
+            for key in ("bias_instability_deg_h", "rrw_deg_h_rt_h", "drift_deg_h_per_h"):
+                meta[f"truth_{key}"] = getattr(world.gyro, key)
+        else:
+            rate = plan.sample_rate_hz
+            window_s = 0.5 if plan.window_s is None else plan.window_s
+            samples = round(window_s * rate)
+            if not 1 <= samples <= MAX_WINDOW_SAMPLES:
+                raise InputError(f"a window of {window_s:g} s at {rate:g} samples/s is "
+                                 f"{samples} samples; the core takes 1..{MAX_WINDOW_SAMPLES}")
+            baud = int(getattr(self.device.link, "baudrate", DEFAULT_BAUD) or DEFAULT_BAUD)
+            need_s = recording.link_window_s(baud) * RECORD_LINK_MARGIN
+            if samples / rate < need_s:
+                raise InputError(f"a window of {samples / rate:g} s is shorter than the "
+                                 f"{need_s * 1e3:.1f} ms the host needs to read a record at "
+                                 f"{baud} baud: windows would be dropped")
+            wall = samples / rate + 10.0
+        window_s = samples / rate
+        windows = plan.windows(window_s)
+        meta.update(windows=windows, window_s=window_s, window_samples=samples,
+                    sample_rate_hz=rate)
+        if scale is not None:
+            meta["scale_v_per_deg_h"] = scale
+        if self._truth:
+            meta["truth_heading_deg"] = self._truth.get("heading_deg")
+        return recording.RecordTiming(window_samples=samples, windows=windows,
+                                      window_s=window_s, record_wall_s=wall), meta
 
     # -------------------------------------------------------------------- network
     def load_network(self, network: bp.QuantNet | Weights | str | Path) -> bp.QuantNet:

@@ -3,7 +3,7 @@
 
 :class:`Connection` says where the instrument is, :class:`SimOptions` what the simulated
 instrument simulates (a scenario and overrides of it), :class:`SeekPlan` what a seek does
-(positions and timing), and
+(positions and timing), :class:`RecordPlan` what a static recording does, and
 :class:`BpOptions` how the BP network is trained. A bad value raises :class:`OptionError`
 (an :class:`~nsfpga.errors.InputError`) that names the field, so the CLI can name its flag.
 """
@@ -19,12 +19,18 @@ from typing import TYPE_CHECKING
 from nsfpga.errors import InputError
 
 if TYPE_CHECKING:
+    from nsfpga.sim.instrument import SimProfile
     from nsfpga.sim.scenario import Scenario
 
 DEFAULT_BAUD = 115_200
 MIN_POSITIONS = 4
 MAX_POSITIONS = 4096  # the core's position counter (PW = 12 bits)
 MAX_WINDOW_SAMPLES = 2**20 - 1  # the core's window counter (NW = 20 bits)
+MAX_RECORD_WINDOWS = 2**20  # windows of one static recording (the core's WINW = 20 bits)
+MIN_WINDOW_S = 0.01  # a static recording's shortest window (a record's 950 bits at 115200 baud
+                     # take 8.2 ms: a real instrument's link cannot carry shorter ones)
+MAX_WINDOW_S = 3600.0  # and its longest (the scenario's [turntable] window_s range)
+DEFAULT_SAMPLE_RATE_HZ = 1000.0  # a real instrument's ADC output rate (SeekPlan's 500 = 0.5 s)
 METHODS = ("ls", "bp", "all")
 TIMINGS = ("instrument", "sim")
 SIM_ADCS = ("spi", "sd")
@@ -96,6 +102,13 @@ class SimOptions:
     noise_mv: float | None = None
     adc: str = "spi"  # the core's ADC front end: "spi" or "sd" (sigma-delta + CIC)
     scenario: str | os.PathLike[str] | Scenario = "paper"
+    # The simulated window: ``window_s`` overrides the scenario's [turntable] window_s (the
+    # instrument seconds of one window), ``window_samples`` the samples the simulator puts
+    # in it (None: SimProfile's 16); the simulated ADC then runs at window_samples /
+    # window_s samples per instrument second. A static recording wants longer windows in
+    # clocks than a seek (RECORD_SIM_WINDOW_CLKS, nsfpga.api.record_sim_options).
+    window_s: float | None = None
+    window_samples: int | None = None
 
     def __post_init__(self) -> None:
         if self.heading_deg is not None:
@@ -110,7 +123,23 @@ class SimOptions:
             raise OptionError("seed", f"must be >= 0 (and < 2^64), got {self.seed}")
         if self.adc not in SIM_ADCS:
             raise OptionError("adc", f"must be one of {', '.join(SIM_ADCS)}, got {self.adc!r}")
+        if self.window_s is not None and \
+                not 0.0 < _number("window_s", self.window_s) <= MAX_WINDOW_S:
+            raise OptionError("window_s", f"must be > 0 and <= {MAX_WINDOW_S:g} s, "
+                              f"got {self.window_s}")
+        if self.window_samples is not None and \
+                not 1 <= _whole("window_samples", self.window_samples) <= MAX_WINDOW_SAMPLES:
+            raise OptionError("window_samples", f"must be 1..{MAX_WINDOW_SAMPLES}, "
+                              f"got {self.window_samples}")
         self.world()  # a bad scenario is an error here, naming the field
+
+    def profile(self) -> SimProfile:
+        """The simulator's compressed timing: SimProfile with this front end and, when
+        given, this many samples per window."""
+        from nsfpga.sim.instrument import SimProfile
+
+        extra = {} if self.window_samples is None else {"window_samples": self.window_samples}
+        return SimProfile(adc_frontend=self.adc, **extra)
 
     def world(self) -> Scenario:
         """The scenario with the overrides applied (what the simulator simulates)."""
@@ -122,7 +151,7 @@ class SimOptions:
         try:
             return load_scenario(self.scenario).with_overrides(
                 heading_deg=self.heading_deg, latitude_deg=self.latitude_deg,
-                seed=self.seed, noise_mv=self.noise_mv)
+                seed=self.seed, noise_mv=self.noise_mv, window_s=self.window_s)
         except OptionError:
             raise
         except InputError as exc:
@@ -161,6 +190,53 @@ class SeekPlan:
         if not 1 <= _whole("window_samples", self.window_samples) <= MAX_WINDOW_SAMPLES:
             raise OptionError("window_samples", f"must be 1..{MAX_WINDOW_SAMPLES}, "
                               f"got {self.window_samples}")
+
+
+@dataclass(frozen=True)
+class RecordPlan:
+    """What a static recording does: the turntable held, windows back to back for at least
+    ``duration_s`` instrument seconds (ceil(duration_s / window) windows, at most
+    2^20).
+
+    window_s: the window length, MIN_WINDOW_S .. MAX_WINDOW_S (None: the simulated
+    instrument's window, else 0.5 s); on a real instrument it becomes round(window_s x
+    sample_rate_hz) samples (the ADC's output rate, which the core does not know), on the
+    simulated one the samples its ADC makes in that time. scale_v_per_deg_h goes into the
+    records file for ``nsfpga allan`` (None: the scenario's on the simulated instrument,
+    none on a real one).
+    """
+
+    duration_s: float
+    window_s: float | None = None
+    sample_rate_hz: float = DEFAULT_SAMPLE_RATE_HZ
+    scale_v_per_deg_h: float | None = None
+
+    def __post_init__(self) -> None:
+        if not _number("duration_s", self.duration_s) > 0.0:
+            raise OptionError("duration_s", f"must be > 0 s, got {self.duration_s}")
+        if self.window_s is not None and \
+                not MIN_WINDOW_S <= _number("window_s", self.window_s) <= MAX_WINDOW_S:
+            raise OptionError("window_s", f"must be {MIN_WINDOW_S:g} .. {MAX_WINDOW_S:g} s, "
+                              f"got {self.window_s}")
+        if not _number("sample_rate_hz", self.sample_rate_hz) > 0.0:
+            raise OptionError("sample_rate_hz", f"must be > 0, got {self.sample_rate_hz}")
+        if self.scale_v_per_deg_h is not None and \
+                not _number("scale_v_per_deg_h", self.scale_v_per_deg_h) > 0.0:
+            raise OptionError("scale_v_per_deg_h", f"must be > 0 V per deg/h, "
+                              f"got {self.scale_v_per_deg_h}")
+        if self.window_s is not None:
+            self.windows(self.window_s)
+
+    def windows(self, window_s: float) -> int:
+        """The windows that cover duration_s with windows of ``window_s`` (OptionError on
+        duration_s when more than the core records, 2^20)."""
+        n = max(1, math.ceil(self.duration_s / window_s - 1e-9))
+        if n > MAX_RECORD_WINDOWS:
+            raise OptionError("duration_s", f"needs {n} windows of {window_s:g} s; a "
+                              f"recording holds at most {MAX_RECORD_WINDOWS} (2^20): "
+                              f"at most {MAX_RECORD_WINDOWS * window_s:g} s, or longer "
+                              "windows")
+        return n
 
 
 @dataclass(frozen=True)

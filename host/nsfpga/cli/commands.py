@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """The ``nsfpga`` command line: ``nsfpga fit`` (fit a records CSV), ``nsfpga seek``,
-``nsfpga load-weights`` and ``nsfpga scenarios``, each a thin layer over :mod:`nsfpga.api`.
+``nsfpga record``, ``nsfpga allan``, ``nsfpga load-weights`` and ``nsfpga scenarios``, each a
+thin layer over :mod:`nsfpga.api`.
 
 The parsed options become the API's dataclasses here (:func:`seek_options`,
 :func:`bp_options`), with a bad value reported under its flag's name. Every nsfpga error is
@@ -22,7 +23,7 @@ from typing import Any, TypeVar
 from nsfpga.cli.characterise import cmd_allan
 from nsfpga.cli.parser import PROG, build_parser
 from nsfpga.errors import InputError, NsfpgaError
-from nsfpga.options import BpOptions, Connection, OptionError, SeekPlan, SimOptions
+from nsfpga.options import BpOptions, Connection, OptionError, RecordPlan, SeekPlan, SimOptions
 from nsfpga.sim.scenario import DEFAULT_SCENARIO
 
 T = TypeVar("T")
@@ -34,6 +35,9 @@ _SIM_FLAGS = {"heading_deg": "--sim-heading", "latitude_deg": "--sim-latitude",
 _PLAN_FLAGS = {"positions": "--positions", "timing": "--timing", "settle_s": "--settle-s",
                "window_samples": "--window-samples", "step_half_us": "--step-half-us",
                "index_timeout_s": "--index-timeout-s"}
+_RECORD_FLAGS = {"duration_s": "--duration", "window_s": "--window-s",
+                 "sample_rate_hz": "--sample-rate-hz",
+                 "scale_v_per_deg_h": "--scale-v-per-deg-h", **_SIM_FLAGS}
 _BP_FLAGS = {"hidden": "--hidden", "epochs": "--epochs", "trainer": "--trainer", "lr": "--lr",
              "goal": "--goal", "seed": "--seed", "method": "--method",
              "weights_out": "--weights-out"}
@@ -162,6 +166,54 @@ def _cmd_seek(args: argparse.Namespace) -> int:
     return 0 if result.complete else 1
 
 
+def _cmd_record(args: argparse.Namespace) -> int:
+    from nsfpga import api
+
+    conn = connection(args)
+    plan = _flagged(_RECORD_FLAGS, lambda: RecordPlan(
+        duration_s=args.duration, window_s=args.window_s, sample_rate_hz=args.sample_rate_hz,
+        scale_v_per_deg_h=args.scale_v_per_deg_h))
+    sim = None
+    if not conn.port:
+        base = sim_options(args)
+        sim = _flagged(_RECORD_FLAGS, lambda: api.record_sim_options(
+            args.window_s, heading_deg=base.heading_deg, latitude_deg=base.latitude_deg,
+            seed=base.seed, noise_mv=base.noise_mv, adc=base.adc, scenario=base.scenario))
+
+    def progress(msg: str) -> None:
+        if not args.quiet:
+            print(msg, file=sys.stderr, flush=True)
+
+    try:
+        with api.Instrument.connect(conn, sim=sim, progress=progress) as inst:
+            res = _flagged(_RECORD_FLAGS, lambda: inst.record(plan, save=args.save))
+    except api.RecordInterrupted as stop:
+        print(f"{PROG}: interrupted; {stop.records_kept} windows kept in {stop.records_file}",
+              file=sys.stderr)
+        return 130
+    if args.json:
+        print(json.dumps(res.report, indent=2))
+    else:
+        r = res.report
+        print(f"records file    {r['records_file']}\n"
+              f"windows         {r['windows']} of {r['window_s']:g} s "
+              f"({r['window_samples']} samples): {r['duration_s']:g} s"
+              + (f", scenario {r['scenario']}" if r.get("scenario") else "") + "\n"
+              f"dropped         {r['dropped']}\n"
+              f"wall time       {r['wall_s']:.1f} s ({r['windows_per_s'] or 0:.0f} windows/s)")
+    if not res.complete:
+        print(f"{PROG}: error: recording cut off after {res.windows} of "
+              f"{res.windows_planned} windows ({res.reason}); records kept in "
+              f"{res.records_file}", file=sys.stderr)
+        return 1
+    if res.dropped:
+        print(f"{PROG}: error: {res.dropped} of {res.windows_planned} windows were dropped "
+              "(the host did not read the records as fast as the windows came): the file is "
+              "not back to back", file=sys.stderr)
+        return 1
+    return 0
+
+
 def _cmd_load_weights(args: argparse.Namespace) -> int:
     from nsfpga import api
 
@@ -203,7 +255,8 @@ def _cmd_scenarios(args: argparse.Namespace) -> int:
 
 
 COMMANDS: dict[str, Callable[[argparse.Namespace], int]] = {
-    "fit": _cmd_fit, "seek": _cmd_seek, "load-weights": _cmd_load_weights,
+    "fit": _cmd_fit, "seek": _cmd_seek, "record": _cmd_record,
+    "load-weights": _cmd_load_weights,
     "allan": cmd_allan,
     "scenarios": _cmd_scenarios,
 }

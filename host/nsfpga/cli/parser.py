@@ -17,9 +17,13 @@ from nsfpga.options import (
     DEFAULT_GOAL,
     DEFAULT_HIDDEN,
     DEFAULT_LR,
+    DEFAULT_SAMPLE_RATE_HZ,
     MAX_HIDDEN,
     MAX_POSITIONS,
+    MAX_RECORD_WINDOWS,
+    MAX_WINDOW_S,
     MIN_POSITIONS,
+    MIN_WINDOW_S,
     TRAINERS,
     SeekPlan,
 )
@@ -46,6 +50,8 @@ commands:
   load-weights
          validate a BP weights file (nsfpga fit/seek --weights-out) and load it into the
          instrument's network block (or the simulated instrument's)
+  record a static recording: the turntable held, windows back to back for a duration,
+         saved as CSV (on the instrument or the simulated one)
   allan  the Allan deviation of a static recording and its fitted noise terms (ARW, bias
          instability, rate random walk, drift)
   scenarios
@@ -84,6 +90,27 @@ are reported with the error.
 Records go to --save DIR (default {{records_dir}})
 as seek-YYYYmmdd-HHMMSS-<source>.csv.
 Positions: {MIN_POSITIONS}..{MAX_POSITIONS}.
+"""
+
+
+_RECORD_DESCRIPTION = f"""\
+Record the gyro with the turntable held: the FPGA integrates windows back to back (every
+ADC sample in exactly one window) for --duration instrument seconds, at most
+{MAX_RECORD_WINDOWS} windows; each window's record goes to the CSV as it arrives (a seek's
+records format, '# mode=static' with window_s and scale_v_per_deg_h in its header, the
+index column the window number, t_s its start in instrument seconds), ready for
+'nsfpga allan'. Progress goes to stderr.
+
+With --port the recording runs on the instrument behind that serial port; its window is
+round(--window-s x --sample-rate-hz) samples. Without --port it runs on the simulated
+instrument (--scenario and the --sim-* options as for 'nsfpga seek'), whose windows last
+--window-s of its instrument time. A window must be {MIN_WINDOW_S:g} .. {MAX_WINDOW_S:g} s
+and long enough for the host to read each record over the link before the next ends; a
+window the core still had to drop (the host too slow) is counted ('dropped') and makes the
+file unusable for 'nsfpga allan'.
+Records go to --save DIR (default {{records_dir}}) as record-YYYYmmdd-HHMMSS-<source>.csv.
+Exit status: 0 every window recorded, 1 cut off or windows dropped (the file is kept),
+2 bad input, 130 interrupted.
 """
 
 
@@ -338,6 +365,8 @@ def build_parser() -> argparse.ArgumentParser:
     seek.epilog = _BP_EPILOG
     seek.set_defaults(command="seek")
 
+    _add_record(sub)
+
     lw = sub.add_parser(
         "load-weights",
         help="validate a BP weights file and load it into the instrument",
@@ -368,6 +397,65 @@ def build_parser() -> argparse.ArgumentParser:
                     help="print a JSON list of {name, description, file} instead of text")
     sc.set_defaults(command="scenarios")
     return parser
+
+
+def _add_record(sub: argparse._SubParsersAction) -> None:
+    rec = sub.add_parser(
+        "record",
+        help="record the gyro with the turntable held, windows back to back (a static "
+        "recording for 'nsfpga allan')",
+        description=_RECORD_DESCRIPTION.format(records_dir=_records_dir_text()),
+        formatter_class=_Formatter,
+    )
+    rec.add_argument("--duration", type=_finite_float, required=True, metavar="S",
+                     help="instrument seconds to record, > 0 (rounded up to whole windows)")
+    rec.add_argument("--window-s", type=_finite_float, default=None, metavar="W",
+                     help=f"window length, seconds, {MIN_WINDOW_S:g} .. {MAX_WINDOW_S:g} "
+                     "(default: the scenario's window_s on the simulated instrument, "
+                     f"paper {_PAPER.turntable.window_s:g}; 0.5 on a real one)")
+    rec.add_argument("--port", default=None,
+                     help="serial port of the instrument (as for 'seek'); without it the "
+                     "recording runs on the simulated instrument")
+    rec.add_argument("--baud", type=int, default=DEFAULT_BAUD, metavar="B",
+                     help="serial line rate, bit/s, 8N1 (default: %(default)s)")
+    rec.add_argument("--sample-rate-hz", type=_finite_float, default=DEFAULT_SAMPLE_RATE_HZ,
+                     metavar="HZ",
+                     help="real instrument: the gyro ADC's output rate, samples/s, which "
+                     "turns --window-s into samples (default: %(default)g)")
+    rec.add_argument("--scale-v-per-deg-h", type=_finite_float, default=None, metavar="S",
+                     help="gyro scale factor, V per deg/h, written to the file for 'nsfpga "
+                     "allan' (default: the scenario's on the simulated instrument, none on "
+                     "a real one)")
+    rec.add_argument("--json", action="store_true",
+                     help="print the result as one JSON object instead of text")
+    rec.add_argument("--save", default=None, metavar="DIR",
+                     help="folder for the records CSV (created if needed); default: the user "
+                     "data folder shown above")
+    rec.add_argument("--quiet", action="store_true",
+                     help="no progress lines on stderr (only the result)")
+    _add_scenario_option(rec)
+    _add_sim_overrides(rec)
+    rec.set_defaults(command="record")
+
+
+def _add_sim_overrides(p: argparse.ArgumentParser) -> None:
+    """The --sim-* options of a static recording (as seek's, for the window's world)."""
+    p.add_argument("--sim-heading", type=_finite_float, default=None, metavar="DEG",
+                   help="simulated instrument: the heading of the held table, degrees "
+                   "(default: the scenario's)")
+    p.add_argument("--sim-latitude", type=_finite_float, default=None, metavar="DEG",
+                   help="simulated instrument: latitude, degrees in (-90, 90) (default: the "
+                   "scenario's)")
+    p.add_argument("--sim-seed", type=int, default=None, metavar="N",
+                   help="simulated instrument: random seed of every noise term, >= 0 "
+                   "(default: the scenario's)")
+    p.add_argument("--sim-noise-mv", type=_finite_float, default=None, metavar="MV",
+                   help="simulated instrument: white gyro noise of one window mean, mV, 1 "
+                   "sigma, >= 0; replaces the scenario's angle random walk (default: the "
+                   "scenario's)")
+    p.add_argument("--sim-adc", choices=("spi", "sd"), default="spi",
+                   help="simulated instrument: gyro ADC front end, 'spi' or 'sd' (default: "
+                   "%(default)s)")
 
 
 def _add_scenario_option(p: argparse.ArgumentParser) -> None:

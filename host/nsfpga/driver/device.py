@@ -161,12 +161,24 @@ class Device:
     def status(self) -> int:
         return self.read_reg("STATUS")
 
-    def pop_record(self) -> Record | None:
-        """The oldest record, removed from the FIFO; None when the FIFO is empty."""
+    def pop_record(self, lean: bool = False) -> Record | None:
+        """The oldest record, removed from the FIFO; None when the FIFO is empty.
+
+        lean: read the residual's words only when the record has FLAG_RESIDUAL (a record
+        without it reads as residual 0 either way): one READ fewer per record, which a static
+        recording's window rate needs."""
         level = A["REC_LEVEL"]
         reads = F.spans([level, *F.value_addresses(F.group("record"))], protocol.MAX_READ_COUNT)
+        residual = set(F.value_addresses([F.VALUES["record.residual"]]))
+        flags = F.VALUES["record.flags"]
+        has_residual = F.bit("REC_0", "FLAG_RESIDUAL")
         words: dict[int, int] = {}
         for first, count in reads:  # the head stays until REC_POP
+            span = set(range(first, first + count))
+            if lean and words and span <= residual and \
+                    not F.join_value(flags, words) & has_residual:
+                words.update(dict.fromkeys(span, 0))
+                continue
             words.update(zip(range(first, first + count), self.read(first, count),
                              strict=True))
             if words[level] == 0:

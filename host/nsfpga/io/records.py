@@ -70,7 +70,8 @@ class RecordWriter:
     """Writes one seek's records to CSV as they arrive (flushed row by row).
 
     Opened at the start of the seek: creates the folder and a unique file
-    ``seek-YYYYmmdd-HHMMSS-<source>.csv`` (UTC; a ``-2``, ``-3`` ... suffix when taken),
+    ``<prefix>-YYYYmmdd-HHMMSS-<source>.csv`` (prefix ``seek``, or ``record`` for a static
+    recording; UTC; a ``-2``, ``-3`` ... suffix when taken),
     writes the metadata and the header. :meth:`write` appends one record, :meth:`finish`
     the final ``# status=...`` line. Used as a context manager it finishes with
     ``incomplete: <reason>`` when the block raises (``incomplete: interrupted`` on Ctrl-C).
@@ -86,6 +87,7 @@ class RecordWriter:
         folder: str | Path | None = None,
         meta: Mapping[str, Any] | None = None,
         started: datetime | None = None,
+        prefix: str = "seek",
     ) -> None:
         if cpr <= 0:
             raise InputError(f"the encoder counts per revolution must be positive, got {cpr}")
@@ -102,7 +104,7 @@ class RecordWriter:
         self._t0 = time.monotonic()
         base = Path(folder) if folder is not None else default_records_dir()
         self._fh: IO[str] | None = None
-        self.path = self._open_unique(base)
+        self.path = self._open_unique(base, prefix)
         header: dict[str, Any] = {
             "source": self.source,
             "cpr": self.cpr,
@@ -124,14 +126,14 @@ class RecordWriter:
             raise ValueError(f"bad records metadata key {key!r}")
         return str(key)
 
-    def _open_unique(self, base: Path) -> Path:
+    def _open_unique(self, base: Path, prefix: str) -> Path:
         stamp = self.started.strftime("%Y%m%d-%H%M%S")
         tag = re.sub(r"[^A-Za-z0-9_\-]+", "_", self.source) or "seek"
         try:
             base.mkdir(parents=True, exist_ok=True)
             for k in range(1, 10_000):
                 suffix = "" if k == 1 else f"-{k}"
-                path = base / f"seek-{stamp}-{tag}{suffix}.csv"
+                path = base / f"{prefix}-{stamp}-{tag}{suffix}.csv"
                 try:
                     self._fh = open(path, "x", encoding="utf-8", newline="")  # noqa: SIM115
                 except FileExistsError:

@@ -227,17 +227,22 @@ class Scenario:
 
     def with_overrides(self, *, heading_deg: float | None = None,
                        latitude_deg: float | None = None, seed: int | None = None,
-                       noise_mv: float | None = None) -> Scenario:
+                       noise_mv: float | None = None,
+                       window_s: float | None = None) -> Scenario:
         """This scenario with the values given (None: keep the scenario's), as they are (a
-        heading of -10 stays -10, the plant's truth is 350: the historic arithmetic)."""
+        heading of -10 stays -10, the plant's truth is 350: the historic arithmetic);
+        window_s is the [turntable] one (the white noise of a window mean follows it, a
+        noise_mv given stays the one of a window of that length)."""
         site = self.site
         if heading_deg is not None:
             site = replace(site, heading_deg=float(heading_deg))
         if latitude_deg is not None:
             site = replace(site, latitude_deg=float(latitude_deg))
         gyro = self.gyro if seed is None else replace(self.gyro, seed=int(seed))
+        table = self.turntable if window_s is None else \
+            replace(self.turntable, window_s=float(window_s))
         override = self.noise_mv_override if noise_mv is None else float(noise_mv)
-        return replace(self, site=site, gyro=gyro, noise_mv_override=override)
+        return replace(self, site=site, gyro=gyro, turntable=table, noise_mv_override=override)
 
     def plant_args(self, *, settle_clks: int, stop_quiet_clks: int) -> list[str]:
         """The plant options of every term but the historic ones (heading, latitude, seed,
