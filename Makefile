@@ -52,9 +52,10 @@ regmap:
 	$(PY) tools/regmap.py
 
 # Every bench/*.py; the long ones with a reduced default (see each one's --help for the
-# full run: bp_training.py without --quick, bp_table1.py --seeks 400).
+# full run: bp_training.py and record_speed.py without --quick, bp_table1.py --seeks 400).
 bench:
 	$(PY) bench/seek_speed.py
+	$(PY) bench/record_speed.py --quick
 	$(PY) bench/monte_carlo.py --seeds 40
 	$(PY) bench/decimation_error.py
 	$(PY) bench/area.py

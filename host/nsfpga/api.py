@@ -149,9 +149,10 @@ class RecordResult:
 
     ``report`` is the dict that ``nsfpga record --json`` prints: records_file, windows
     (received), duration_s (their instrument seconds), window_s, window_samples, dropped,
-    complete, source, and on the simulated instrument the scenario and the truth of its
-    gyro terms. ``ok``: complete with every window back to back (what
-    :func:`allan_deviation` needs).
+    complete (the recording ran to its end), ok, status, source, wall_s, windows_per_s, and
+    on the simulated instrument the scenario and the truth of its gyro terms. ``ok``:
+    complete with every window, back to back, none dropped (what :func:`allan_deviation`
+    needs).
     """
 
     records_file: Path
@@ -417,7 +418,7 @@ class Instrument:
             "duration_s": result.duration_s, "window_s": timing.window_s,
             "window_samples": timing.window_samples, "windows_planned": timing.windows,
             "dropped": got.dropped, "flagged_windows": got.flagged,
-            "complete": got.complete and not got.dropped, "status": status,
+            "complete": got.complete, "ok": result.ok, "status": status,
             "source": self.source, "wall_s": wall,
             "windows_per_s": got.windows / wall if wall > 0 else None,
             **{k: v for k, v in meta.items()

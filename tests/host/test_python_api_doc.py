@@ -42,3 +42,9 @@ def test_python_api_example_runs(tmp_path: Path) -> None:
     assert "24 records" in out and re.search(r"LS [0-9.]+ deg, BP [0-9.]+ deg", out), out
     assert "loaded a 1:5:1 network" in out, out
     assert len(list((tmp_path / "records").glob("seek-*.csv"))) == 1
+    m = re.search(r"200 windows of 0.5 s back to back, ARW ([0-9.e-]+) deg/sqrt\(h\) \(truth "
+                  r"([0-9.e-]+)\)", out)
+    assert m, out
+    arw, truth = map(float, m.groups())
+    assert abs(arw / truth - 1) < 0.25, out  # 200 windows: the fit's 1 sigma is about 8 %
+    assert len(list((tmp_path / "records").glob("record-*.csv"))) == 1

@@ -101,3 +101,21 @@ def test_bad_input(tmp_path: Path, args: list[str], flag: str) -> None:
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith(f"nsfpga: error: {flag} "), proc.stderr
     assert not list(tmp_path.iterdir())
+
+
+def test_recording_keeps_the_seeks_sums(tmp_path: Path) -> None:
+    """A static recording's records go to the FIFO only: the accumulator keeps the sums and
+    the on-chip heading of the seek before it (a seek after a recording: the sequencer's
+    block test)."""
+    from nsfpga.api import Instrument, RecordPlan, SeekPlan, record_sim_options
+
+    with Instrument.open(sim=record_sim_options(seed=3)) as inst:
+        first = inst.seek(SeekPlan(positions=4), save=tmp_path)
+        assert first.complete and first.report is not None
+        before = inst.device.accumulated()
+        assert before.n == 4
+        rec = inst.record(RecordPlan(duration_s=40.0), save=tmp_path)
+        assert rec.ok and rec.windows == 80, rec.report
+        after = inst.device.accumulated()
+        assert after == before
+        assert inst.device.status() & regfields.bit("STATUS", "HEADING_VALID")
