@@ -20,14 +20,17 @@
 // clock after the last record beat is accepted (or after the last window's end, when that
 // window's record was dropped and the slot is empty). Samples arriving while not acquiring
 // are ignored (a sample stream cannot stall).
-// Drops. A window whose last sample arrives while the output slot is not free (a record
-// waiting on m_axis and not accepted in that clock, or one still completing: ended 1 or 2
-// clocks before) is dropped: no record, win_drop pulses with win_end, and the next record
+// Drops. A window whose last sample arrives while the output slot is not free (a record on
+// m_axis, even one accepted in that clock, or one still completing: ended 1 or 2 clocks
+// before) is dropped: no record, win_drop pulses with win_end, and the next record
 // that does go out has m_axis_gap = 1 ("windows were dropped before this one"; 0 otherwise,
 // and for the first record after a start unless its own predecessors were dropped). The
 // sample accounting is unchanged by a drop (the next window starts with the next beat), and
-// nothing stalls. So records leave at most one per 3 clocks; in practice the windows are far
-// longer than the record path's cycle and nothing is dropped unless the consumer stalls.
+// nothing stalls. So records leave at most one per 4 clocks (windows of N >= 4 samples on
+// consecutive clocks, m_axis_tready high, lose none); in practice the windows are far longer
+// than the record path's cycle and nothing is dropped unless the consumer stalls. The rule
+// does not look at m_axis_tready in the clock of the window's end: the ready of the record
+// path downstream (a chain of combinational readies) then reaches no register enable here.
 // stop (pulse) while acquiring ends the acquisition at once: the window in progress (beats
 // since the last window's end, a beat in the stop clock included) is discarded without a
 // record or a win_end; records of windows that ended before still go out. stop while not
@@ -43,9 +46,10 @@
 // made 55 MHz on ECP5). Each sample carries its window's first / last marks down these
 // pipelines, so a window's late fields (oor at +1, sumsq and spread at +2 clocks) are its
 // own even when the next window's first sample follows on the next clock: each field is
-// moved into its output register at the edge its own pipeline completes the window
-// (sum, min, max, sat, tstamp, count, tag, gap with the last sample; oor one clock later;
-// sumsq and the spread's extremes two clocks later, with m_axis_tvalid).
+// moved into its output register once its own pipeline has completed the window (tag and
+// gap with the last sample; sum, min, max, sat, tstamp, count from their accumulators and
+// oor one clock later; sumsq and the spread's extremes two clocks later, with
+// m_axis_tvalid).
 //
 // Record fields (formats in docs/fixed-point.md):
 //   m_axis_nsamp  u(NW)   N (the same for every window of a start).
@@ -216,8 +220,9 @@ module window_integrator #(
     wire last = (remaining == {{(NW-1){1'b0}}, 1'b1});
     reg  take_r, take_r2, first_r, first_r2, keep_r, keep_r2;
     // The output slot is free for a record whose window ends now: nothing completing (a
-    // kept window that ended 1 or 2 clocks ago) and nothing waiting, or it leaves now.
-    wire slot_free = !keep_r && !keep_r2 && (!m_axis_tvalid || m_axis_tready);
+    // kept window that ended 1 or 2 clocks ago) and nothing on m_axis (for timing, not even
+    // a record that leaves in this clock).
+    wire slot_free = !keep_r && !keep_r2 && !m_axis_tvalid;
     wire keep      = take && last && slot_free;
 
     assign win_end  = take && last;
@@ -388,17 +393,21 @@ module window_integrator #(
                 end
             end
             if (keep) begin
-                m_axis_sum    <= acc_sum_next;
-                m_axis_min    <= acc_min_next;
-                m_axis_max    <= acc_max_next;
-                m_axis_sat    <= acc_sat_next;
-                m_axis_tstamp <= acc_tstamp_next;
-                m_axis_count  <= acc_count_next;
                 m_axis_tag    <= tag_in;
                 m_axis_gap    <= gap_pending;
             end
-            if (keep_r)
-                m_axis_oor <= acc_oor_next;
+            // One clock after the window's last sample its accumulators hold its final
+            // values (a next window's sample 0 in this clock changes them only at its end),
+            // so these fields move register to register, no compare or add before them.
+            if (keep_r) begin
+                m_axis_sum    <= acc_sum;
+                m_axis_min    <= acc_min;
+                m_axis_max    <= acc_max;
+                m_axis_sat    <= acc_sat;
+                m_axis_tstamp <= acc_tstamp;
+                m_axis_count  <= acc_count;
+                m_axis_oor    <= acc_oor_next;
+            end
             if (keep_r2) begin
                 m_axis_sumsq  <= acc_sumsq_next;
                 out_dmin      <= acc_dmin_next[CW-1:0];

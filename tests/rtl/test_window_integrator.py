@@ -908,15 +908,15 @@ async def back_to_back_windows(dut) -> None:
 
 @cocotb.test()
 async def every_clock_a_sample(dut) -> None:
-    """A sample in every clock and tready always high: N >= 3 loses no window (a record
-    leaves every 3 clocks at most), N = 1 and 2 keep exactly what the slot rule allows."""
+    """A sample in every clock and tready always high: N >= 4 loses no window (a record
+    leaves every 4 clocks at most), N = 1, 2 and 3 keep exactly what the slot rule allows."""
     w = widths(dut)
     nmax, wmax = (1 << w.nw) - 1, 1 << w_winw(dut)
     runs = [Run(min(nmax, n), min(wmax, 9)) for n in (1, 2, 3, 4, 7)]
     exp = await static_bench(dut, runs, 8, valid={"always": 1}, ready={"always": 1})
     accounting(exp, w)
     for x in exp:
-        if x.records[0].n >= 3:
+        if x.records[0].n >= 4:
             assert x.dropped == 0
     assert exp[0].dropped > 0
 

@@ -180,16 +180,17 @@ def slot_schedule(ends: Sequence[int], ready: Sequence[int], fill: int = FILL_CL
     ``ends`` are the clocks (increasing) at whose rising edge each window's last sample is
     taken, ``ready`` m_axis_tready at each clock. A kept window that ended at clock e is on
     m_axis from clock e + fill + 1 until the first clock a >= e + fill + 1 with ready (the
-    beat). The slot is free at clock t unless a kept record ended before t and leaves after
-    t (e < t < a); a window whose end finds it not free is dropped, and the next record kept
-    says so (gap). A record still waiting past the end of ``ready`` has accept None."""
+    beat). The slot is free at clock t unless a kept record ended before t and leaves at or
+    after t (e < t <= a: the clock of the beat itself does not free it); a window whose end
+    finds it not free is dropped, and the next record kept says so (gap). A record still
+    waiting past the end of ``ready`` has accept None."""
     out: list[SlotUse] = []
     leaves: int | None = -1  # the beat clock of the last record kept (None: never)
     gap = False
     for e in ends:
         if out and e <= out[-1].end:
             raise ValueError("window ends must increase")
-        if leaves is None or e < leaves:  # e > the last kept end, so this is e < a
+        if leaves is None or e <= leaves:  # e > the last kept end, so this is e <= a
             out.append(SlotUse(e, False, None, False))
             gap = True
             continue
