@@ -104,11 +104,12 @@ index column the window number, t_s its start in instrument seconds), ready for
 With --port the recording runs on the instrument behind that serial port; its window is
 round(--window-s x --sample-rate-hz) samples. Without --port it runs on the simulated
 instrument (--scenario and the --sim-* options as for 'nsfpga seek'), whose windows last
---window-s of its instrument time. A window must be {MIN_WINDOW_S:g} .. {MAX_WINDOW_S:g} s
-and long enough for the host to read each record over the link before the next ends; a
-window the core still had to drop (the host too slow) is counted ('dropped') and makes the
-file unusable for 'nsfpga allan'.
-Records go to --save DIR (default {{records_dir}}) as record-YYYYmmdd-HHMMSS-<source>.csv.
+--window-s of its instrument time. A window is {MIN_WINDOW_S:g} .. {MAX_WINDOW_S:g} s, long
+enough for the host to read each record over the link before the next ends; a window the
+core still had to drop (the host too slow) is counted ('dropped') and makes the file
+unusable for 'nsfpga allan'.
+Records go to --save DIR (default {{records_dir}})
+as record-YYYYmmdd-HHMMSS-<source>.csv.
 Exit status: 0 every window recorded, 1 cut off or windows dropped (the file is kept),
 2 bad input, 130 interrupted.
 """

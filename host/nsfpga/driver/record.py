@@ -13,7 +13,6 @@ its start in instrument seconds as t_s. Fitting (the Allan deviation) is above t
 
 from __future__ import annotations
 
-import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -194,8 +193,3 @@ def _check(rec: Record, n: int, t0: int, expect: int, total: int) -> str:
     if k > expect and not rec.flags & FLAG_DROPPED:
         return f"windows {expect}..{k - 1} are missing and record {k} does not say so"
     return ""
-
-
-def windows_per_s(got: StaticAcquisition, wall_s: float) -> float:
-    """Windows received per wall second."""
-    return got.windows / wall_s if wall_s > 0 else math.nan
