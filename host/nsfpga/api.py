@@ -18,7 +18,7 @@ See docs/python-api.md. The CLI (:mod:`nsfpga.cli`) is a thin layer over this mo
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import TracebackType
@@ -34,6 +34,7 @@ from nsfpga.estimation import bp_fit
 from nsfpga.estimation.bp_fit import TrainedNetwork
 from nsfpga.estimation.engines import DEFAULT_ENGINE, run_engine
 from nsfpga.estimation.ls import Fit, fit_ls, fourier_heading, wrap_deg_diff
+from nsfpga.estimation.models import ModelFit, WindowTimes, fit_model, plan_times
 from nsfpga.io.records import Records, RecordWriter, read_records
 from nsfpga.io.report import build_result
 from nsfpga.io.weights import Weights, format_differences, load_weights
@@ -43,6 +44,8 @@ from nsfpga.options import (
     DEFAULT_BAUD,
     BpOptions,
     Connection,
+    ModelOptions,
+    OptionError,
     SeekPlan,
     SimOptions,
     check_method,
@@ -52,9 +55,10 @@ from nsfpga.sim.scenario import Scenario, ScenarioInfo, list_scenarios, load_sce
 Progress = Callable[[str], None]
 
 __all__ = [
-    "BpOptions", "Connection", "FitResult", "Instrument", "Scenario", "ScenarioInfo",
-    "SeekInterrupted", "SeekPlan", "SeekResult", "SimOptions", "TrainedNetwork", "fit_records",
-    "list_scenarios", "load_records", "load_scenario", "read_weights", "train_network",
+    "BpOptions", "Connection", "FitResult", "Instrument", "ModelOptions", "Scenario",
+    "ScenarioInfo", "SeekInterrupted", "SeekPlan", "SeekResult", "SimOptions", "TrainedNetwork",
+    "WindowTimes", "fit_records", "list_scenarios", "load_records", "load_scenario",
+    "read_weights", "train_network",
 ]
 
 
@@ -76,7 +80,8 @@ class SeekResult:
     """One seek: its records as they arrived, how it ended, and the report.
 
     ``report`` is the dict that ``nsfpga seek --json`` prints (None when fewer than 4
-    positions arrived: nothing to fit); ``fit`` the host's least-squares fit of the records;
+    positions arrived: nothing to fit); ``fit`` the host's least-squares fit of the records
+    (the chosen model's, a :class:`~nsfpga.estimation.models.ModelFit`, unless ``ls``);
     ``network`` the BP network trained on them (``method`` bp or all).
     """
 
@@ -95,7 +100,8 @@ class SeekResult:
 
     @property
     def heading_deg(self) -> float | None:
-        """The least-squares heading, degrees [0, 360) (None without a fit)."""
+        """The least-squares heading of the chosen model, degrees [0, 360) (None without a
+        fit)."""
         return None if self.fit is None else self.fit.heading_deg
 
     @property
@@ -204,17 +210,24 @@ class Instrument:
     def seek(self, plan: SeekPlan | None = None, *, method: str = "ls",
              bp_options: BpOptions | None = None, save: str | Path | None = None,
              plot: str | Path | None = None, weights_out: str | Path | None = None,
-             progress: Progress | None = None) -> SeekResult:
+             progress: Progress | None = None,
+             model: ModelOptions | str | None = None) -> SeekResult:
         """Run one seek of ``plan`` and fit it.
 
         Records go to a CSV in ``save`` (default: the user data folder) as they arrive.
         ``method`` ``bp`` or ``all`` also trains the BP network (``bp_options``), loads it
         into the core and sweeps it there; ``plot`` draws the fit, ``weights_out`` writes
-        the network. A seek that is cut off returns with ``complete`` False and its
-        records kept; Ctrl-C aborts the core's seek and raises :class:`SeekInterrupted`.
+        the network; ``model`` chooses the least-squares model of the heading
+        (:class:`~nsfpga.options.ModelOptions` or its name; default ``ls``). A seek that
+        is cut off returns with ``complete`` False and its records kept; Ctrl-C aborts the
+        core's seek and raises :class:`SeekInterrupted`.
         """
         plan = plan or SeekPlan()
         bp_options = bp_options or BpOptions()
+        model = _model_options(model)
+        if model.model == "gls" and model.gyro_model is None and self._sim is None:
+            raise OptionError("gyro_model", "is needed for model gls on a real instrument: "
+                              "a scenario (name or .toml) or the JSON of nsfpga allan")
         check_method(method)
         bp_fit.check_outputs(method, weights_out)
         say = progress or self._progress
@@ -230,6 +243,7 @@ class Instrument:
         acquisition.configure(self.device, info, plan.positions, timing)
         meta: dict[str, Any] = {"positions": plan.positions,
                                 "window_samples": timing.window_samples}
+        meta.update(self._instrument_time(plan))
         if self._truth:
             meta["truth_heading_deg"] = self._truth.get("heading_deg")
             if self._truth.get("scenario") is not None:
@@ -250,12 +264,22 @@ class Instrument:
                             onchip_exact_heading_deg=got.onchip_exact_heading_deg,
                             truth=self.truth)
         if len(got.records) >= 4:
-            self._report(result, method, bp_options, plot, weights_out, say)
+            self._report(result, method, bp_options, plot, weights_out, say, model, meta)
         return result
+
+    def _instrument_time(self, plan: SeekPlan) -> dict[str, float]:
+        """The seek's timing in instrument seconds for the records' metadata (the drift and
+        gls models' time axis): the simulated world's move, settle and window; on a real
+        instrument the plan's settle (the move and the window are not known here)."""
+        if self._sim is not None:
+            t = self._sim.world().turntable
+            return {"index_s": t.index_s, "settle_s": t.settle_s, "window_s": t.window_s}
+        return {"settle_s": plan.settle_s}
 
     def _report(self, result: SeekResult, method: str, opts: BpOptions,
                 plot: str | Path | None, weights_out: str | Path | None,
-                say: Progress) -> None:
+                say: Progress, model: ModelOptions | None = None,
+                meta: dict[str, Any] | None = None) -> None:
         """The seek's report: the LS fit and on-chip checks, and for bp/all the BP fit
         trained on the host, loaded into the core and swept there."""
         info, recs = self.info, result.records
@@ -278,6 +302,11 @@ class Instrument:
             report.update(acquisition.onchip_bp(self.device, info, net.qnet))
             report["bp_onchip_minus_quantised_arcsec"] = wrap_deg_diff(
                 report["bp_onchip_heading_deg"], report["bp_quantised_heading_deg"]) * 3600.0
+        model = model or ModelOptions()
+        if model.model != "ls":
+            world = self._sim.world() if self._sim is not None else None
+            fit = _fit_model(theta, gyro_v, model, meta or {}, world)
+        _apply_model(report, fit)
         report.update(source=result.source, records_file=str(result.records_file),
                       complete=result.complete, positions=len(recs))
         if result.truth:
@@ -357,13 +386,19 @@ def _meta_float(meta: dict[str, str], key: str) -> float | None:
 def fit_records(records: Records | str | Path, *, method: str = "ls",
                 engine: str = DEFAULT_ENGINE, bp_options: BpOptions | None = None,
                 plot: str | Path | None = None, weights_out: str | Path | None = None,
-                progress: Progress | None = None) -> FitResult:
+                progress: Progress | None = None, model: ModelOptions | str | None = None,
+                window_times: WindowTimes | None = None) -> FitResult:
     """Fit the heading of a records file (or loaded :class:`Records`).
 
     method: ``ls`` least squares with a bias term; ``bp`` / ``all`` also the BP network.
     engine: who evaluates the on-chip heading formula on the windows: ``float`` (float64),
     ``model`` (the bit-exact model) or ``rtl`` (the Verilated RTL, built once).
+    model: the least-squares model of the heading (:class:`~nsfpga.options.ModelOptions`
+    or its name; default ``ls``, the fit as before); window_times: each record's window in
+    instrument time for the drift and gls models (default: from the plan in the records'
+    metadata, :func:`records_window_times`).
     """
+    model = _model_options(model)
     check_method(method)
     bp_fit.check_outputs(method, weights_out)
     if not isinstance(records, Records):
@@ -373,7 +408,16 @@ def fit_records(records: Records | str | Path, *, method: str = "ls",
         fit = fit_ls(records.theta_rad, records.gyro_v)
     except InputError as exc:
         raise InputError(f"{where}: {exc}") from None
-    engine_keys = run_engine(engine, records, fit.heading_deg, progress=progress)
+    ls_fit = fit
+    if model.model != "ls":
+        try:
+            fit = _fit_model(records.theta_rad, records.gyro_v, model, records.meta, None,
+                             window_times)
+        except OptionError:
+            raise
+        except InputError as exc:
+            raise InputError(f"{where}: {exc}") from None
+    engine_keys = run_engine(engine, records, ls_fit.heading_deg, progress=progress)
     meta = records.meta
     report = build_result(
         fit, source="file", records_file=where,
@@ -381,14 +425,98 @@ def fit_records(records: Records | str | Path, *, method: str = "ls",
         host_formula_heading_deg=_meta_float(meta, "host_formula_heading_deg"),
         truth_heading_deg=_meta_float(meta, "truth_heading_deg"),
         complete=records.complete, status=records.status, **engine_keys)
+    _apply_model(report, fit)
     adc = (_meta_float(meta, "adc_fs_v") or 10.0, int(_meta_float(meta, "adc_bits") or 24))
     try:
-        net = bp_fit.add_to_report(report, records.theta_rad, records.gyro_v, fit, method,
+        net = bp_fit.add_to_report(report, records.theta_rad, records.gyro_v, ls_fit, method,
                                    bp_options or BpOptions(), adc, plot=plot,
                                    weights_out=weights_out)
     except InputError as exc:
         raise InputError(f"{where}: {exc}") from None
     return FitResult(report=report, fit=fit, network=net)
+
+
+# ------------------------------------------------------------------------ models
+
+PAPER_TIMING_S = {"index_s": 0.2, "settle_s": 2.5, "window_s": 0.5}  # the paper's plan
+
+
+def _model_options(model: ModelOptions | str | None) -> ModelOptions:
+    if model is None:
+        return ModelOptions()
+    if isinstance(model, str):
+        return ModelOptions(model=model)
+    if not isinstance(model, ModelOptions):
+        raise OptionError("model", f"must be a model name or ModelOptions, got {model!r}")
+    return model
+
+
+def _meta_scenario(meta: Mapping[str, Any]) -> Scenario | None:
+    name = meta.get("scenario")
+    if not name:
+        return None
+    try:
+        return load_scenario(str(name))
+    except InputError:
+        return None
+
+
+def records_window_times(meta: Mapping[str, Any], n: int,
+                         world: Scenario | None = None) -> WindowTimes:
+    """Each record's window in instrument time, from the plan: index_s, settle_s and
+    window_s from the records' metadata (a seek writes them), else from the simulated
+    world (``world``, or the scenario the metadata names), else the paper's 0.2 / 2.5 /
+    0.5 s; the records in the order they came, one position after another.
+
+    The records carry no instrument time of their own (the simulated instrument's sample
+    counter runs on its compressed clock), so this is the plan's time, computed."""
+    world = world or _meta_scenario(meta)
+    values: dict[str, float] = {}
+    whence: dict[str, str] = {}
+    for key, paper_value in PAPER_TIMING_S.items():
+        got = _meta_float(dict(meta), key)
+        if got is not None:
+            values[key], whence[key] = got, "records"
+        elif world is not None:
+            values[key], whence[key] = getattr(world.turntable, key), f"scenario {world.name}"
+        else:
+            values[key], whence[key] = paper_value, "the paper's"
+    origins = sorted(set(whence.values()))
+    text = (f"plan: {values['index_s']:g} s index + {values['settle_s']:g} s settle + "
+            f"{values['window_s']:g} s window per position ({', '.join(origins)}), "
+            "records in arrival order")
+    return plan_times(n, values["index_s"], values["settle_s"], values["window_s"], text)
+
+
+def _fit_model(theta: Any, y: Any, opts: ModelOptions, meta: Mapping[str, Any],
+               world: Scenario | None, times: WindowTimes | None = None) -> ModelFit:
+    """The fit of ``opts.model``: the window times from the plan, the gyro description
+    given or the simulated world's (the scenario the records name)."""
+    n = int(np.asarray(theta).size)
+    times = times or records_window_times(meta, n, world)
+    noise = opts.noise()
+    if noise is None and opts.model in ("gls", "auto"):
+        from nsfpga.estimation.gyro_covariance import from_scenario
+
+        scen = world or _meta_scenario(meta)
+        if scen is not None:
+            noise = from_scenario(scen)
+        elif opts.model == "gls":
+            raise OptionError("gyro_model", "is needed for model gls: a scenario (name or "
+                              ".toml) or the JSON of nsfpga allan")
+    return fit_model(theta, y, opts.model, drift_degree=opts.drift_degree,
+                     harmonics=opts.harmonics, criterion=opts.criterion, times=times,
+                     noise=noise)
+
+
+def _apply_model(report: dict[str, Any], fit: Fit) -> None:
+    """The model's keys in the report: for ``ls`` its name and terms beside today's keys;
+    for the others the model's heading, sigma, curve and residuals replace the LS ones
+    (``ls_heading_deg`` keeps the LS heading)."""
+    if isinstance(fit, ModelFit):
+        report.update(fit.as_dict())
+    else:
+        report.update(model="ls", model_terms=["bias", "cos", "sin"])
 
 
 def train_network(theta_rad: Any, y_v: Any, options: BpOptions | None = None, *,

@@ -3,8 +3,9 @@
 
 :class:`Connection` says where the instrument is, :class:`SimOptions` what the simulated
 instrument simulates (a scenario and overrides of it), :class:`SeekPlan` what a seek does
-(positions and timing), and
-:class:`BpOptions` how the BP network is trained. A bad value raises :class:`OptionError`
+(positions and timing),
+:class:`BpOptions` how the BP network is trained and :class:`ModelOptions` which
+least-squares model gives the heading (docs/estimators.md). A bad value raises :class:`OptionError`
 (an :class:`~nsfpga.errors.InputError`) that names the field, so the CLI can name its flag.
 """
 
@@ -13,12 +14,14 @@ from __future__ import annotations
 import math
 import numbers
 import os
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from nsfpga.errors import InputError
 
 if TYPE_CHECKING:
+    from nsfpga.estimation.gyro_covariance import GyroNoise
     from nsfpga.sim.scenario import Scenario
 
 DEFAULT_BAUD = 115_200
@@ -202,3 +205,56 @@ def check_method(method: str) -> str:
     if method not in METHODS:
         raise OptionError("method", f"must be one of {', '.join(METHODS)}, got {method!r}")
     return method
+
+
+@dataclass(frozen=True)
+class ModelOptions:
+    """The least-squares model of the heading (docs/estimators.md).
+
+    model: ``ls`` (bias, cos, sin: the heading as before), ``drift`` (plus a polynomial in
+    instrument time), ``harmonic`` (plus cos/sin of 2..K theta), ``gls`` (generalised
+    least squares with the window means' covariance from a gyro description, plus a drift
+    polynomial of degree >= 0) or ``auto`` (the candidate with the lowest ``criterion``).
+    drift_degree: the polynomial's degree (None: chosen by the criterion, 1..3 for drift,
+    0..3 for gls). harmonics: K, >= 2. gyro_model: the gyro description for gls and auto
+    (a scenario's name or TOML file, the JSON of ``nsfpga allan`` or a mapping of its keys,
+    a Scenario or a GyroNoise; None: the simulated instrument's scenario where known).
+    criterion: ``bic`` or ``aic``.
+    """
+
+    model: str = "ls"
+    drift_degree: int | None = None
+    harmonics: int = 3
+    gyro_model: str | os.PathLike[str] | Scenario | Mapping[str, Any] | GyroNoise | None = None
+    criterion: str = "bic"
+
+    def __post_init__(self) -> None:
+        from nsfpga.estimation import models
+
+        if self.model not in models.MODELS:
+            raise OptionError("model", f"must be one of {', '.join(models.MODELS)}, "
+                              f"got {self.model!r}")
+        if self.drift_degree is not None:
+            low = 1 if self.model == "drift" else 0
+            if not low <= _whole("drift_degree", self.drift_degree) <= models.MAX_DRIFT_DEGREE:
+                raise OptionError("drift_degree", f"must be {low}..{models.MAX_DRIFT_DEGREE}"
+                                  f"{' for model drift' if low else ''}, "
+                                  f"got {self.drift_degree}")
+        if not 2 <= _whole("harmonics", self.harmonics) <= models.MAX_HARMONICS:
+            raise OptionError("harmonics", f"must be 2..{models.MAX_HARMONICS} (the highest "
+                              f"multiple of theta), got {self.harmonics}")
+        if self.criterion not in models.CRITERIA:
+            raise OptionError("criterion", f"must be one of {', '.join(models.CRITERIA)}, "
+                              f"got {self.criterion!r}")
+        self.noise()  # a bad description is an error here, naming the field
+
+    def noise(self) -> GyroNoise | None:
+        """The gyro description as a GyroNoise (None when none was given)."""
+        if self.gyro_model is None:
+            return None
+        from nsfpga.estimation.gyro_covariance import load_gyro_noise
+
+        try:
+            return load_gyro_noise(self.gyro_model)
+        except InputError as exc:
+            raise OptionError("gyro_model", str(exc)) from None

@@ -22,7 +22,14 @@ from typing import Any, TypeVar
 from nsfpga.cli.characterise import cmd_allan
 from nsfpga.cli.parser import PROG, build_parser
 from nsfpga.errors import InputError, NsfpgaError
-from nsfpga.options import BpOptions, Connection, OptionError, SeekPlan, SimOptions
+from nsfpga.options import (
+    BpOptions,
+    Connection,
+    ModelOptions,
+    OptionError,
+    SeekPlan,
+    SimOptions,
+)
 from nsfpga.sim.scenario import DEFAULT_SCENARIO
 
 T = TypeVar("T")
@@ -37,6 +44,9 @@ _PLAN_FLAGS = {"positions": "--positions", "timing": "--timing", "settle_s": "--
 _BP_FLAGS = {"hidden": "--hidden", "epochs": "--epochs", "trainer": "--trainer", "lr": "--lr",
              "goal": "--goal", "seed": "--seed", "method": "--method",
              "weights_out": "--weights-out"}
+_MODEL_FLAGS = {"model": "--model", "drift_degree": "--drift-degree",
+                "harmonics": "--harmonics", "gyro_model": "--gyro-model",
+                "criterion": "--criterion"}
 
 
 def _flagged(flags: Mapping[str, str], make: Callable[[], T]) -> T:
@@ -56,6 +66,7 @@ class SeekCommand:
     plan: SeekPlan
     method: str
     bp: BpOptions
+    model: ModelOptions = ModelOptions()
 
 
 def connection(args: argparse.Namespace) -> Connection:
@@ -66,6 +77,12 @@ def bp_options(args: argparse.Namespace) -> BpOptions:
     return _flagged(_BP_FLAGS, lambda: BpOptions(
         hidden=args.hidden, epochs=args.epochs, trainer=args.trainer, lr=args.lr,
         goal=args.goal, seed=args.seed))
+
+
+def model_options(args: argparse.Namespace) -> ModelOptions:
+    return _flagged(_MODEL_FLAGS, lambda: ModelOptions(
+        model=args.model, drift_degree=args.drift_degree, harmonics=args.harmonics,
+        gyro_model=args.gyro_model, criterion=args.criterion))
 
 
 def _check_bp_outputs(args: argparse.Namespace) -> None:
@@ -96,7 +113,8 @@ def seek_options(args: argparse.Namespace) -> SeekCommand:
         index_timeout_s=args.index_timeout_s))
     opts = bp_options(args)
     _check_bp_outputs(args)
-    return SeekCommand(connection=conn, sim=sim, plan=plan, method=args.method, bp=opts)
+    return SeekCommand(connection=conn, sim=sim, plan=plan, method=args.method, bp=opts,
+                       model=model_options(args))
 
 
 def _say(msg: str) -> None:
@@ -119,9 +137,11 @@ def _cmd_fit(args: argparse.Namespace) -> int:
 
     opts = bp_options(args)
     _check_bp_outputs(args)
+    model = model_options(args)
     records = api.load_records(args.file, cpr=args.cpr)
-    res = api.fit_records(records, method=args.method, engine=args.engine, bp_options=opts,
-                          plot=args.plot, weights_out=args.weights_out, progress=_say)
+    res = _flagged(_MODEL_FLAGS, lambda: api.fit_records(
+        records, method=args.method, engine=args.engine, bp_options=opts, plot=args.plot,
+        weights_out=args.weights_out, progress=_say, model=model))
     out = json_report(res.report) + "\n" if args.json else \
         text_report(res.report) + engine_text(res.report)
     sys.stdout.write(out)
@@ -141,8 +161,9 @@ def _cmd_seek(args: argparse.Namespace) -> int:
 
     try:
         with api.Instrument.connect(cmd.connection, sim=cmd.sim, progress=progress) as inst:
-            result = inst.seek(cmd.plan, method=cmd.method, bp_options=cmd.bp, save=args.save,
-                               plot=args.plot, weights_out=args.weights_out)
+            result = _flagged(_MODEL_FLAGS, lambda: inst.seek(
+                cmd.plan, method=cmd.method, bp_options=cmd.bp, save=args.save,
+                plot=args.plot, weights_out=args.weights_out, model=cmd.model))
     except api.SeekInterrupted as stop:
         print(f"{PROG}: interrupted; {stop.records_kept} records kept in {stop.records_file}",
               file=sys.stderr)

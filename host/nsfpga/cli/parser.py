@@ -164,6 +164,46 @@ def _add_bp_options(p: argparse.ArgumentParser) -> None:
                    "'nsfpga load-weights' (needs --method bp or all)")
 
 
+_MODEL_EPILOG = """\
+least-squares models (--model; docs/estimators.md):
+  ls        y = R + a cos(theta) + b sin(theta), the heading as before (default)
+  drift     plus a polynomial in instrument time, degree --drift-degree (default: chosen by
+            --criterion among 1..3); the time of each record's window is the plan's (index +
+            settle + window per position, from the records' metadata or the scenario)
+  harmonic  plus cos/sin of k theta, k = 2..--harmonics (turntable and mounting errors)
+  gls       generalised least squares: the window means' covariance from a gyro description
+            (--gyro-model: white noise, bias instability, rate random walk at the windows'
+            exact times), plus a drift polynomial (--drift-degree, default chosen among 0..3);
+            its sigma is the covariance's alone
+  auto      every candidate above (gls when a gyro description is known), the one with the
+            lowest --criterion; the report's model_choice lists the candidates and says why
+Each reports model, model_terms, heading_deg, sigma_arcsec and residual_std_v; ls, drift and
+harmonic take sigma from the residuals, s^2 (X^T X)^-1.
+"""
+
+
+def _add_model_options(p: argparse.ArgumentParser) -> None:
+    from nsfpga.estimation.models import CRITERIA, DEFAULT_HARMONICS, MAX_HARMONICS, MODELS
+
+    g = p.add_argument_group("the least-squares model of the heading")
+    g.add_argument("--model", default="ls", metavar="|".join(MODELS),
+                   help="ls (default, the heading as before), drift, harmonic, gls or auto "
+                   "(see 'least-squares models' below)")
+    g.add_argument("--drift-degree", type=int, default=None, metavar="D",
+                   help="degree of the drift polynomial in time (drift: >= 1, gls: >= 0; "
+                   "default: chosen by --criterion)")
+    g.add_argument("--harmonics", type=int, default=DEFAULT_HARMONICS, metavar="K",
+                   help=f"harmonic: cos/sin of 2..K theta, K in 2..{MAX_HARMONICS} "
+                   "(auto tries 2..K; default: %(default)s)")
+    g.add_argument("--gyro-model", default=None, metavar="SCENARIO|ALLAN.json",
+                   help="gls/auto: the gyro's noise, a scenario (name or .toml: its [gyro]) or "
+                   "the JSON of 'nsfpga allan' (default: the simulated instrument's scenario, "
+                   "or the one the records name)")
+    g.add_argument("--criterion", default="bic", metavar="|".join(CRITERIA),
+                   help="information criterion of auto and of a chosen drift degree "
+                   "(default: %(default)s)")
+
+
 def _records_dir_text() -> str:
     try:
         from nsfpga.io.records import default_records_dir
@@ -210,7 +250,8 @@ def build_parser() -> argparse.ArgumentParser:
         "see 'engines' below)",
     )
     _add_bp_options(fit)
-    fit.epilog = ENGINE_HELP + "\n" + _BP_EPILOG
+    _add_model_options(fit)
+    fit.epilog = ENGINE_HELP + "\n" + _BP_EPILOG + "\n" + _MODEL_EPILOG
     fit.set_defaults(command="fit")
 
     seek = sub.add_parser(
@@ -335,7 +376,8 @@ def build_parser() -> argparse.ArgumentParser:
         "(default: %(default)s)",
     )
     _add_bp_options(seek)
-    seek.epilog = _BP_EPILOG
+    _add_model_options(seek)
+    seek.epilog = _BP_EPILOG + "\n" + _MODEL_EPILOG
     seek.set_defaults(command="seek")
 
     lw = sub.add_parser(

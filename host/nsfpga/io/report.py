@@ -158,6 +158,7 @@ def text_report(result: Mapping[str, Any]) -> str:
     lines.append(f"residual std       {_volts(result.get('residual_std_v'))}")
     lines.append(f"residual sum       {_volts(result.get('residual_sum_v'))}")
 
+    lines += _model_lines(result)
     lines += _methods_lines(result)
 
     der = _derived(result)
@@ -194,6 +195,36 @@ def text_report(result: Mapping[str, Any]) -> str:
         why = f" ({status})" if status and status != "complete" else ""
         lines.append(f"WARNING            the records are incomplete{why}")
     return "\n".join(lines) + "\n"
+
+
+def _model_lines(result: Mapping[str, Any]) -> list[str]:
+    """The least-squares model, when it is not plain ``ls``: its terms, how it was
+    chosen, and for gls how well the gyro description fits the residuals."""
+    model = result.get("model")
+    if not model or (model == "ls" and "model_choice" not in result):
+        return []
+    terms = ", ".join(str(t) for t in result.get("model_terms") or [])
+    rows = [f"model              {model} ({terms})"]
+    choice = result.get("model_choice")
+    if isinstance(choice, Mapping) and choice.get("why"):
+        rows.append(f"model choice       {choice.get('requested', 'auto')}: {choice['why']}")
+    degree = result.get("drift_degree_choice")
+    if isinstance(degree, Mapping) and degree.get("why"):
+        rows.append(f"drift degree       {degree['why']}")
+    chi2 = _num(result.get("gls_chi2_dof"))
+    if chi2 is not None:
+        gyro = result.get("gyro_model")
+        src = gyro.get("source") if isinstance(gyro, Mapping) else None
+        rows.append(f"gls chi2/dof       {chi2:.3f} (1 when the gyro description"
+                    f"{' (' + str(src) + ')' if src else ''} fits the residuals)")
+    if result.get("time_axis") and model in ("drift", "gls"):
+        rows.append(f"time axis          {result['time_axis']}")
+    ls = _num(result.get("ls_heading_deg"))
+    heading = _num(result.get("heading_deg"))
+    if ls is not None and heading is not None and model != "ls":
+        rows.append(f"plain LS heading   {format_dms(ls)}   = {ls:.6f} deg   (model - LS "
+                    f"{_arcsec(wrap_deg_diff(heading, ls) * 3600.0)})")
+    return rows
 
 
 def _methods_lines(result: Mapping[str, Any]) -> list[str]:
