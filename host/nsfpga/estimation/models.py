@@ -36,10 +36,26 @@ at the first window):
     GLS:  ln L = -1/2 [(n - 1) ln 2 pi + ln det C + ln(1^T C^-1 1) - ln n + r^T C^-1 r],
           k = p - 1,
 
-AIC = 2 k - 2 ln L, BIC = k ln(n - 1) - 2 ln L. ``auto`` fits every candidate (ls; drift of
-degree 1..3; harmonic with K = 2..K; gls of degree 0..3 when a gyro description is known)
-and keeps the one with the lowest criterion; ``drift`` and ``gls`` without a degree choose
-theirs the same way.
+AIC = 2 k - 2 ln L, BIC = k ln(n - 1) - 2 ln L. ``auto`` fits every candidate and keeps
+the one with the lowest criterion: without a gyro description ls, drift of degree 1..3 and
+harmonic with K = 2..K (white noise of unknown size); with one, gls with a drift of degree
+0..3 and gls with the harmonics 2..K (the description's noise). ``drift`` and ``gls``
+without a degree choose theirs the same way.
+
+Two limits of a choice by the residuals, measured in tests/host/test_models.py:
+
+* The noise model is not chosen by the criterion. Flicker looks white at the scale of the
+  residuals once a drift polynomial has taken its slow part, so the likelihood hardly tells
+  the two apart (on flicker-dominated seeks a criterion preferred OLS with a drift a quarter
+  of the time), yet its slow part turns the heading, which only the covariance knows: with a
+  gyro description the candidates are gls ones, without one they are OLS ones.
+* A term the visiting order confounds with the curve does not show in the residuals: in a
+  sequential visit t is theta / omega, so odd powers of t resemble sin(theta) and even ones
+  cos(theta), and a drift term left out turns the heading while the fit absorbs it. A
+  criterion keeps the degrees the residuals need, not those the heading needs; when the
+  gyro's warm-up is known, give the degree (``drift_degree``). Each degree costs accuracy
+  in a sequential visit (90 positions, white noise: 17" for ls, about 25", 30-70", 70-200"
+  for degrees 1, 2, 3), much less in an order that visits the angles out of turn.
 """
 
 from __future__ import annotations
@@ -334,6 +350,8 @@ def _label(c: Candidate) -> str:
     if c.model == "harmonic":
         return f"harmonic (K = {c.terms.harmonics})"
     if c.model == "gls":
+        if c.terms.harmonics > 1:
+            return f"gls (harmonics K = {c.terms.harmonics})"
         return f"gls (drift degree {c.terms.drift_degree})"
     return c.model
 
@@ -410,7 +428,7 @@ def fit_model(theta_rad: Any, y: Any, model: str = DEFAULT_MODEL, *,
     assert times is not None
     cov_y = None
     if model in ("gls", "auto") and noise is not None:
-        cov_y = window_covariance(times.start_s, times.end_s, noise)
+        cov_y = _covariance(times, noise)
     if model == "gls" and cov_y is None:
         raise InputError("model gls needs a gyro description (ARW, bias instability, rate "
                          "random walk)")
@@ -437,24 +455,48 @@ def fit_model(theta_rad: Any, y: Any, model: str = DEFAULT_MODEL, *,
     # auto
     degrees = range(1, AUTO_MAX_DEGREE + 1) if drift_degree is None \
         else range(max(1, drift_degree), max(1, drift_degree) + 1)
-    cands = [Candidate("ls", Terms())]
-    cands += [Candidate("drift", Terms(drift_degree=d)) for d in degrees]
-    cands += [Candidate("harmonic", Terms(harmonics=k)) for k in range(2, max(2, harmonics) + 1)]
-    if cov_y is not None:
+    ks = range(2, max(2, harmonics) + 1)
+    if cov_y is None:
+        cands = [Candidate("ls", Terms())]
+        cands += [Candidate("drift", Terms(drift_degree=d)) for d in degrees]
+        cands += [Candidate("harmonic", Terms(harmonics=k)) for k in ks]
+        note = "no gyro description: OLS candidates (white noise of unknown size)"
+    else:
         gdeg = range(0, AUTO_MAX_DEGREE + 1) if drift_degree is None \
             else range(drift_degree, drift_degree + 1)
-        cands += [Candidate("gls", Terms(drift_degree=d)) for d in gdeg]
+        cands = [Candidate("gls", Terms(drift_degree=d)) for d in gdeg]
+        cands += [Candidate("gls", Terms(harmonics=k)) for k in ks]
+        note = ("gls candidates: the gyro description gives the noise, the criterion the "
+                "terms")
     fit = choose(cands, theta, yy, times, cov_y, criterion, "auto")
-    if noise is None:
-        fit.details["model_choice"]["note"] = "no gyro description: gls not among the candidates"
+    choice = {**fit.details["model_choice"], "note": note}
+    if drift_degree is None:
+        fit = _guarded(fit, theta, yy, times, cov_y)
+        if "drift_degree_guard" in fit.details:
+            choice["why"] += "; " + fit.details["drift_degree_guard"]
+    fit = _with_details(fit, model_choice=choice)
     more: dict[str, Any] = {"time_axis": times.source}
     if fit.model in ("drift", "gls"):
         more["drift_degree"] = _degree(fit)
-    if fit.model == "harmonic":
+    if _harmonics(fit) > 1:
         more["harmonics"] = _harmonics(fit)
     if fit.model == "gls" and noise is not None:
         more["gyro_model"] = noise.as_dict()
     return _with_details(fit, **more)
+
+
+_COV_CACHE: dict[tuple[bytes, bytes, GyroNoise], np.ndarray] = {}
+
+
+def _covariance(times: WindowTimes, noise: GyroNoise) -> np.ndarray:
+    """window_covariance of these windows, the last one kept (a Monte Carlo of seeks with
+    one plan computes it once)."""
+    key = (np.asarray(times.start_s, dtype=np.float64).tobytes(),
+           np.asarray(times.end_s, dtype=np.float64).tobytes(), noise)
+    if key not in _COV_CACHE:
+        _COV_CACHE.clear()
+        _COV_CACHE[key] = window_covariance(times.start_s, times.end_s, noise)
+    return _COV_CACHE[key]
 
 
 def _degree(fit: ModelFit) -> int:
@@ -476,8 +518,34 @@ def _auto_degree(model: str, degrees: range, theta: np.ndarray, y: np.ndarray,
     cands = [Candidate(model, Terms(drift_degree=d)) for d in degrees]
     fit = choose(cands, theta, y, times, cov_y, criterion, model)
     choice = fit.details.pop("model_choice")
+    fit = _guarded(fit, theta, y, times, cov_y)
     fit.details["drift_degree_choice"] = {
         "criterion": criterion, "why": choice["why"],
         "candidates": [{k: r.get(k) for k in ("label", criterion, "skipped") if k in r}
                        for r in choice["candidates"]]}
+    if "drift_degree_guard" in fit.details:
+        fit.details["drift_degree_choice"]["why"] += "; " + fit.details["drift_degree_guard"]
     return fit
+
+
+def _guarded(fit: ModelFit, theta: np.ndarray, y: np.ndarray, times: WindowTimes,
+             cov_y: np.ndarray | None) -> ModelFit:
+    """A drift the criterion found (degree d >= 1, chosen, not given) is fitted with degree
+    d + 1 (at most AUTO_MAX_DEGREE): the next term is the one the visiting order may
+    confound with the curve, which the residuals cannot show (module docstring)."""
+    d = _degree(fit)
+    if not 1 <= d < AUTO_MAX_DEGREE:
+        return fit
+    terms = Terms(drift_degree=d + 1, harmonics=_harmonics(fit))
+    try:
+        if fit.model == "gls":
+            assert cov_y is not None
+            more = fit_gls(theta, y, terms, times, cov_y)
+        else:
+            more = fit_ols(theta, y, terms, times, fit.model)
+    except InputError:
+        return fit
+    note = (f"the criterion found a drift of degree {d}; fitted with degree {d + 1}, the "
+            "next term being one the residuals cannot show")
+    return ModelFit(**{**{f: getattr(more, f) for f in more.__dataclass_fields__},
+                       "details": {**more.details, "drift_degree_guard": note}})
