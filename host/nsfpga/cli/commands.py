@@ -113,8 +113,12 @@ def seek_options(args: argparse.Namespace) -> SeekCommand:
         index_timeout_s=args.index_timeout_s))
     opts = bp_options(args)
     _check_bp_outputs(args)
+    model = model_options(args)
+    if conn.port and model.model == "gls" and model.gyro_model is None:
+        raise InputError("--gyro-model is needed for model gls on a real instrument: a "
+                         "scenario (name or .toml) or the JSON of nsfpga allan")
     return SeekCommand(connection=conn, sim=sim, plan=plan, method=args.method, bp=opts,
-                       model=model_options(args))
+                       model=model)
 
 
 def _say(msg: str) -> None:
