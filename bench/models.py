@@ -13,7 +13,7 @@ Scenarios: the shipped ones by name, and ``paper-warmup``, written here: the pap
 with dtg-warmup's drift and warm-up and nothing else (the scenario a drift model fits;
 dtg-warmup's flicker is a noise no polynomial takes).
 
-    .venv/bin/python bench/models.py --seeks 40 [--json] [--scenarios paper dtg-warmup ...]
+    .venv/bin/python bench/models.py --seeks 40 [--json] [--check] [--scenarios paper ...]
 """
 
 from __future__ import annotations
@@ -154,6 +154,8 @@ def main() -> int:
     ap.add_argument("--first-seed", type=int, default=5000)
     ap.add_argument("--json", action="store_true", help="print the figures as JSON")
     ap.add_argument("--quiet", action="store_true", help="no progress lines")
+    ap.add_argument("--check", action="store_true",
+                    help="exit 1 when a model's z std on its scenario is outside the range")
     args = ap.parse_args()
 
     def say(msg: str) -> None:
@@ -175,7 +177,7 @@ def main() -> int:
               f"positions per scenario ({summary['wall_s']:.0f} s)")
         print(format_table(results))
     fits = [r for res in results for r in res["rows"] if r["fits"]]
-    return 0 if all(r["z_in_range"] for r in fits) else 1
+    return 1 if args.check and not all(r["z_in_range"] for r in fits) else 0
 
 
 if __name__ == "__main__":

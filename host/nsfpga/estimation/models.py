@@ -516,16 +516,19 @@ def _auto_degree(model: str, degrees: range, theta: np.ndarray, y: np.ndarray,
                  times: WindowTimes, cov_y: np.ndarray | None, criterion: str) -> ModelFit:
     """The degree of the drift polynomial with the lowest criterion."""
     cands = [Candidate(model, Terms(drift_degree=d)) for d in degrees]
-    fit = choose(cands, theta, y, times, cov_y, criterion, model)
-    choice = fit.details.pop("model_choice")
-    fit = _guarded(fit, theta, y, times, cov_y)
-    fit.details["drift_degree_choice"] = {
-        "criterion": criterion, "why": choice["why"],
-        "candidates": [{k: r.get(k) for k in ("label", criterion, "skipped") if k in r}
-                       for r in choice["candidates"]]}
+    chosen = choose(cands, theta, y, times, cov_y, criterion, model)
+    choice = chosen.details["model_choice"]
+    fit = _guarded(chosen, theta, y, times, cov_y)
+    why = choice["why"]
     if "drift_degree_guard" in fit.details:
-        fit.details["drift_degree_choice"]["why"] += "; " + fit.details["drift_degree_guard"]
-    return fit
+        why += "; " + fit.details["drift_degree_guard"]
+    details = {k: v for k, v in fit.details.items() if k != "model_choice"}
+    details["drift_degree_choice"] = {
+        "criterion": criterion, "why": why,
+        "candidates": [{k: r[k] for k in ("label", criterion, "skipped") if k in r}
+                       for r in choice["candidates"]]}
+    return ModelFit(**{**{f: getattr(fit, f) for f in fit.__dataclass_fields__},
+                       "details": details})
 
 
 def _guarded(fit: ModelFit, theta: np.ndarray, y: np.ndarray, times: WindowTimes,
