@@ -129,7 +129,8 @@ Trainers: 'lm' Levenberg-Marquardt (default; stops at --epochs or on convergence
 'delta' the paper's online delta rule (learning rate --lr, stops when the epoch's summed
 squared error falls below --goal or at --epochs). The network is quantised for the FPGA's
 bp_infer block; the report gives its float64 heading and the on-chip computation run on
-the bit-exact model. 'heading_deg' stays the LS heading for every method.
+the bit-exact model. 'heading_deg' stays the least-squares heading (of --model) for every
+method.
 """
 
 
@@ -167,16 +168,18 @@ def _add_bp_options(p: argparse.ArgumentParser) -> None:
 _MODEL_EPILOG = """\
 least-squares models (--model; docs/estimators.md):
   ls        y = R + a cos(theta) + b sin(theta), the heading as before (default)
-  drift     plus a polynomial in instrument time, degree --drift-degree (default: chosen by
-            --criterion among 1..3); the time of each record's window is the plan's (index +
-            settle + window per position, from the records' metadata or the scenario)
+  drift     plus a polynomial in instrument time, degree --drift-degree (default: the
+            --criterion's choice among 1..3, plus one, at most 3: the next term may hide in
+            the curve); each record's window time is the plan's (index + settle + window per
+            position, from the records' metadata or the scenario)
   harmonic  plus cos/sin of k theta, k = 2..--harmonics (turntable and mounting errors)
   gls       generalised least squares: the window means' covariance from a gyro description
             (--gyro-model: white noise, bias instability, rate random walk at the windows'
-            exact times), plus a drift polynomial (--drift-degree, default chosen among 0..3);
-            its sigma is the covariance's alone
-  auto      every candidate above (gls when a gyro description is known), the one with the
-            lowest --criterion; the report's model_choice lists the candidates and says why
+            exact times), plus a drift polynomial (--drift-degree, default chosen among 0..3
+            as for drift); its sigma is the covariance's alone
+  auto      the candidate with the lowest --criterion: without a gyro description ls, drift
+            and harmonic, with one gls with a drift or harmonics (the description gives the
+            noise, the criterion the terms); the report's model_choice says why
 Each reports model, model_terms, heading_deg, sigma_arcsec and residual_std_v; ls, drift and
 harmonic take sigma from the residuals, s^2 (X^T X)^-1.
 """
