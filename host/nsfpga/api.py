@@ -34,7 +34,13 @@ from nsfpga.estimation import bp_fit
 from nsfpga.estimation.bp_fit import TrainedNetwork
 from nsfpga.estimation.engines import DEFAULT_ENGINE, run_engine
 from nsfpga.estimation.ls import Fit, fit_ls, fourier_heading, wrap_deg_diff
-from nsfpga.estimation.models import ModelFit, WindowTimes, fit_model, plan_times
+from nsfpga.estimation.models import (
+    ModelFit,
+    WindowTimes,
+    fit_model,
+    min_positions,
+    plan_times,
+)
 from nsfpga.io.records import Records, RecordWriter, read_records
 from nsfpga.io.report import build_result
 from nsfpga.io.weights import Weights, format_differences, load_weights
@@ -228,6 +234,10 @@ class Instrument:
         if model.model == "gls" and model.gyro_model is None and self._sim is None:
             raise OptionError("gyro_model", "is needed for model gls on a real instrument: "
                               "a scenario (name or .toml) or the JSON of nsfpga allan")
+        need = min_positions(model.model, model.drift_degree, model.harmonics)
+        if plan.positions < need:
+            raise OptionError("positions", f"{plan.positions} are too few for model "
+                              f"{model.model} (at least {need})")
         check_method(method)
         bp_fit.check_outputs(method, weights_out)
         say = progress or self._progress

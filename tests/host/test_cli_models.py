@@ -141,6 +141,8 @@ def test_seek_flags_checked_before_the_seek(capsys: pytest.CaptureFixture[str]) 
                    "--harmonics must be 2..32")
     one_line_error(capsys, ["seek", "--port", "/dev/nonexistent-nsfpga", "--model", "gls"],
                    "--gyro-model is needed for model gls")
+    one_line_error(capsys, ["seek", "--positions", "6", "--model", "harmonic"],
+                   "--positions 6 are too few for --model harmonic (at least 8)")
 
 
 def test_help_lists_the_models(capsys: pytest.CaptureFixture[str]) -> None:

@@ -46,7 +46,7 @@ _BP_FLAGS = {"hidden": "--hidden", "epochs": "--epochs", "trainer": "--trainer",
              "weights_out": "--weights-out"}
 _MODEL_FLAGS = {"model": "--model", "drift_degree": "--drift-degree",
                 "harmonics": "--harmonics", "gyro_model": "--gyro-model",
-                "criterion": "--criterion"}
+                "criterion": "--criterion", "positions": "--positions"}
 
 
 def _flagged(flags: Mapping[str, str], make: Callable[[], T]) -> T:
@@ -114,6 +114,12 @@ def seek_options(args: argparse.Namespace) -> SeekCommand:
     opts = bp_options(args)
     _check_bp_outputs(args)
     model = model_options(args)
+    from nsfpga.estimation.models import min_positions
+
+    need = min_positions(model.model, model.drift_degree, model.harmonics)
+    if plan.positions < need:
+        raise InputError(f"--positions {plan.positions} are too few for --model "
+                         f"{model.model} (at least {need})")
     if conn.port and model.model == "gls" and model.gyro_model is None:
         raise InputError("--gyro-model is needed for model gls on a real instrument: a "
                          "scenario (name or .toml) or the JSON of nsfpga allan")

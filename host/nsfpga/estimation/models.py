@@ -326,6 +326,18 @@ def fit_plain_ls(theta: np.ndarray, y: np.ndarray) -> ModelFit:
                        "coefficients": fit.coefficients, "details": fit.details})
 
 
+def min_positions(model: str, drift_degree: int | None = None,
+                  harmonics: int = DEFAULT_HARMONICS) -> int:
+    """The fewest positions ``model`` can fit (its smallest set of terms plus one)."""
+    if model == "drift":
+        return Terms(drift_degree=drift_degree or 1).count + 1
+    if model == "harmonic":
+        return Terms(harmonics=harmonics).count + 1
+    if model == "gls":
+        return Terms(drift_degree=drift_degree or 0).count + 1
+    return 4
+
+
 # ------------------------------------------------------------------------ the choice
 
 @dataclass(frozen=True)
