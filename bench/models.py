@@ -74,7 +74,7 @@ def known_offset_arcsec(world: api.Scenario) -> float:
 
 
 def run_scenario(name: str, seeks: int, first_seed: int, positions: int, folder: Path,
-                 say: Any) -> dict[str, Any]:
+                 say: Any, keep: Path | None = None) -> dict[str, Any]:
     spec = scenario_spec(name, folder)
     world = api.load_scenario(spec)
     truth = world.site.heading_deg % 360.0
@@ -85,7 +85,7 @@ def run_scenario(name: str, seeks: int, first_seed: int, positions: int, folder:
         seed = first_seed + i
         t0 = time.monotonic()
         with api.Instrument.open(sim=SimOptions(scenario=spec, seed=seed)) as inst:
-            res = inst.seek(SeekPlan(positions=positions), save=folder)
+            res = inst.seek(SeekPlan(positions=positions), save=keep / name if keep else folder)
         wall.append(time.monotonic() - t0)
         if not res.complete:
             raise RuntimeError(f"{name} seed {seed}: {res.reason}")
@@ -98,7 +98,8 @@ def run_scenario(name: str, seeks: int, first_seed: int, positions: int, folder:
             if m == "auto":
                 label = rep["model_choice"]["chosen_label"]
                 chosen[label] = chosen.get(label, 0) + 1
-        res.records_file.unlink()
+        if not keep:
+            res.records_file.unlink()
         say(f"{name}: seek {i + 1}/{seeks} ({wall[-1]:.1f} s)  "
             + "  ".join(f"{m} {per[m]['err'][-1]:+.0f}\"" for m in MODELS))
     offset = known_offset_arcsec(world)
@@ -154,6 +155,8 @@ def main() -> int:
     ap.add_argument("--first-seed", type=int, default=5000)
     ap.add_argument("--json", action="store_true", help="print the figures as JSON")
     ap.add_argument("--quiet", action="store_true", help="no progress lines")
+    ap.add_argument("--keep", type=Path, default=None, metavar="DIR",
+                    help="keep the records in DIR/<scenario>/ (default: deleted)")
     ap.add_argument("--check", action="store_true",
                     help="exit 1 when a model's z std on its scenario is outside the range")
     args = ap.parse_args()
@@ -167,7 +170,7 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as tmp:
         for name in args.scenarios:
             results.append(run_scenario(name, args.seeks, args.first_seed, args.positions,
-                                        Path(tmp), say))
+                                        Path(tmp), say, args.keep))
     summary = {"seeks": args.seeks, "positions": args.positions, "results": results,
                "wall_s": time.monotonic() - t0}
     if args.json:

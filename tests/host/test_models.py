@@ -100,7 +100,7 @@ def test_each_model_recovers_the_heading_noise_free(heading: float) -> None:
     for model, data, kw in cases:
         noise = DTG if model == "gls" else None
         fit = fit_model(THETA, data, model, times=TIMES, noise=noise, **kw)
-        tol = 1e-6 if model != "drift" or kw else 2.0  # the exp trend: degree 3 is close
+        tol = 1e-6 if model != "drift" or kw else 5.0  # the exp trend: degree 2 is close
         assert abs(err_arcsec(fit.heading_deg, heading)) < tol, (model, kw, fit.heading_deg)
 
 

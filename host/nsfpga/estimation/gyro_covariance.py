@@ -75,7 +75,9 @@ class GyroNoise:
     arw_v_rt_s: white rate noise N (V sqrt(s)); bias_instability_v: B (V; Allan floor
     0.664 B); rrw_v_per_rt_s: rate random walk K (V / sqrt(s)). The flicker band runs from
     ``flicker_tmin_s`` (None: a tenth of the window) to ``flicker_tmax_s``. ``source`` says
-    where the description came from.
+    where the description came from. ``trend_degree``: the lowest degree of the fit's drift
+    polynomial that the gyro's trends need (1 for a drift, 2 for a warm-up: its curvature;
+    0 for none); not noise, so not in the covariance.
     """
 
     arw_v_rt_s: float = 0.0
@@ -85,6 +87,7 @@ class GyroNoise:
     flicker_tmax_s: float = FLICKER_TMAX_S
     flicker_ratio: float = FLICKER_RATIO
     source: str = ""
+    trend_degree: int = 0  # the drift degree the gyro's trends need: 1 drift, 2 warm-up
 
     def __post_init__(self) -> None:
         for name in ("arw_v_rt_s", "bias_instability_v", "rrw_v_per_rt_s", "flicker_tmax_s",
@@ -99,6 +102,9 @@ class GyroNoise:
         if not self.flicker_ratio > 1.0:
             raise InputError(f"gyro description: flicker_ratio must be > 1, "
                              f"got {self.flicker_ratio!r}")
+        if not (isinstance(self.trend_degree, int) and self.trend_degree >= 0):
+            raise InputError(f"gyro description: trend_degree must be a whole number >= 0, "
+                             f"got {self.trend_degree!r}")
         if self.arw_v_rt_s == self.bias_instability_v == self.rrw_v_per_rt_s == 0.0:
             where = f" ({self.source})" if self.source else ""
             raise InputError(f"gyro description{where} has no noise: ARW, bias instability "
@@ -127,7 +133,7 @@ class GyroNoise:
     def as_dict(self) -> dict[str, Any]:
         return {"source": self.source, "arw_v_rt_s": self.arw_v_rt_s,
                 "bias_instability_v": self.bias_instability_v,
-                "rrw_v_per_rt_s": self.rrw_v_per_rt_s}
+                "rrw_v_per_rt_s": self.rrw_v_per_rt_s, "trend_degree": self.trend_degree}
 
 
 # ------------------------------------------------------------------------ the integrals
@@ -238,14 +244,16 @@ def allan_variance(noise: GyroNoise, tau_s: float) -> float:
 def from_scenario(scenario: Any) -> GyroNoise:
     """The gyro of a :class:`~nsfpga.sim.scenario.Scenario` in volts: the white noise of
     its window mean (noise_mv, which a --sim-noise-mv override replaces) times
-    sqrt(window_s), B and K times the scale factor (K per sqrt(h) / 60 = per sqrt(s))."""
+    sqrt(window_s), B and K times the scale factor (K per sqrt(h) / 60 = per sqrt(s)); a
+    warm-up asks for a drift of degree 2, a drift for degree 1."""
     g = scenario.gyro
     arw = scenario.noise_mv * 1e-3 * math.sqrt(scenario.turntable.window_s)
+    trend = 2 if g.warmup_deg_h else 1 if g.drift_deg_h_per_h else 0
     return GyroNoise(arw_v_rt_s=arw,
                      bias_instability_v=g.scale_v_per_deg_h * g.bias_instability_deg_h,
                      rrw_v_per_rt_s=g.scale_v_per_deg_h * g.rrw_deg_h_rt_h / 60.0,
                      flicker_tmin_s=FLICKER_TMIN_WINDOWS * scenario.turntable.window_s,
-                     source=f"scenario {scenario.name}")
+                     source=f"scenario {scenario.name}", trend_degree=trend)
 
 
 def _value(doc: Mapping[str, Any], key: str, where: str) -> float:
@@ -264,7 +272,9 @@ def from_description(doc: Mapping[str, Any], where: str = "gyro description") ->
     ``scale_v_per_deg_h`` and ``arw_deg_rt_h``, ``bias_instability_deg_h``,
     ``rrw_deg_h_rt_h``; or, for a rate in volts (``rate_unit`` "V"), ``arw_v_rt_s``,
     ``bias_instability_v``, ``rrw_v_per_rt_s``. A null term (not shown by the record)
-    counts as 0; a missing key is an InputError naming it."""
+    counts as 0; a missing key is an InputError naming it. A drift the record shows
+    (``drift_deg_h_per_h`` or ``drift_v_per_s`` not null or 0) asks for a drift of degree 1,
+    a ``warmup_deg_h`` (optional key) other than 0 for degree 2."""
     if not isinstance(doc, Mapping):
         raise InputError(f"{where}: must be a JSON object of the gyro's noise terms")
     volts = doc.get("rate_unit") == "V" or (
@@ -275,7 +285,7 @@ def from_description(doc: Mapping[str, Any], where: str = "gyro description") ->
             raise InputError(f"{where}: missing key(s) {', '.join(missing)} (a rate in "
                              f"volts needs {', '.join(VOLT_KEYS)})")
         n, b, k = (_value(doc, key, where) for key in VOLT_KEYS)
-        return GyroNoise(n, b, k, source=where)
+        return GyroNoise(n, b, k, source=where, trend_degree=_trend(doc, "drift_v_per_s"))
     missing = [k for k in ("scale_v_per_deg_h", *DEG_KEYS) if k not in doc]
     if missing:
         raise InputError(f"{where}: missing key(s) {', '.join(missing)} (a gyro description "
@@ -287,7 +297,17 @@ def from_description(doc: Mapping[str, Any], where: str = "gyro description") ->
         raise InputError(f"{where}: scale_v_per_deg_h must be a number > 0, got {scale!r}")
     n, b, k = (_value(doc, key, where) for key in DEG_KEYS)
     return GyroNoise(arw_v_rt_s=scale * n * 60.0, bias_instability_v=scale * b,
-                     rrw_v_per_rt_s=scale * k / 60.0, source=where)
+                     rrw_v_per_rt_s=scale * k / 60.0, source=where,
+                     trend_degree=_trend(doc, "drift_deg_h_per_h"))
+
+
+def _trend(doc: Mapping[str, Any], drift_key: str) -> int:
+    """The drift degree a description's trends need: 2 with a warm-up, 1 with a drift."""
+    def given(key: str) -> bool:
+        v = doc.get(key)
+        return isinstance(v, int | float) and not isinstance(v, bool) and v != 0
+
+    return 2 if given("warmup_deg_h") else 1 if given(drift_key) else 0
 
 
 def load_gyro_noise(spec: Any) -> GyroNoise:

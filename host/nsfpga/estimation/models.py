@@ -40,7 +40,9 @@ AIC = 2 k - 2 ln L, BIC = k ln(n - 1) - 2 ln L. ``auto`` fits every candidate an
 the one with the lowest criterion: without a gyro description ls, drift of degree 1..3 and
 harmonic with K = 2..K (white noise of unknown size); with one, gls with a drift of degree
 0..3 and gls with the harmonics 2..K (the description's noise). ``drift`` and ``gls``
-without a degree choose theirs the same way.
+without a degree choose theirs the same way. A gyro description that has a drift (or a
+warm-up) sets the lowest degree gls tries to 1 (or 2): the description says the trend is
+there, and its curvature is the part the residuals cannot show.
 
 Two limits of a choice by the residuals, measured in tests/host/test_models.py:
 
@@ -77,7 +79,7 @@ DEFAULT_HARMONICS = 3
 DEFAULT_CRITERION = "bic"
 MAX_DRIFT_DEGREE = 8
 MAX_HARMONICS = 32
-AUTO_MAX_DEGREE = 3  # the highest drift degree an automatic choice tries
+AUTO_MAX_DEGREE = 2  # the highest drift degree an automatic choice tries (module docstring)
 _RANK_RTOL = 1e-10
 
 
@@ -461,8 +463,9 @@ def fit_model(theta_rad: Any, y: Any, model: str = DEFAULT_MODEL, *,
         if drift_degree is not None:
             fit = fit_gls(theta, yy, Terms(drift_degree=drift_degree), times, cov_y)
         else:
-            fit = _auto_degree("gls", range(0, AUTO_MAX_DEGREE + 1), theta, yy, times, cov_y,
-                               criterion)
+            floor = min(noise.trend_degree, AUTO_MAX_DEGREE) if noise is not None else 0
+            fit = _auto_degree("gls", range(floor, AUTO_MAX_DEGREE + 1), theta, yy, times,
+                               cov_y, criterion, floor)
         return _with_details(fit, drift_degree=_degree(fit), **extra)
     # auto
     degrees = range(1, AUTO_MAX_DEGREE + 1) if drift_degree is None \
@@ -474,16 +477,20 @@ def fit_model(theta_rad: Any, y: Any, model: str = DEFAULT_MODEL, *,
         cands += [Candidate("harmonic", Terms(harmonics=k)) for k in ks]
         note = "no gyro description: OLS candidates (white noise of unknown size)"
     else:
-        gdeg = range(0, AUTO_MAX_DEGREE + 1) if drift_degree is None \
+        assert noise is not None
+        floor = min(noise.trend_degree, AUTO_MAX_DEGREE) if drift_degree is None \
+            else drift_degree
+        gdeg = range(floor, AUTO_MAX_DEGREE + 1) if drift_degree is None \
             else range(drift_degree, drift_degree + 1)
         cands = [Candidate("gls", Terms(drift_degree=d)) for d in gdeg]
-        cands += [Candidate("gls", Terms(harmonics=k)) for k in ks]
+        cands += [Candidate("gls", Terms(drift_degree=floor, harmonics=k)) for k in ks]
         note = ("gls candidates: the gyro description gives the noise, the criterion the "
                 "terms")
     fit = choose(cands, theta, yy, times, cov_y, criterion, "auto")
     choice = {**fit.details["model_choice"], "note": note}
     if drift_degree is None:
-        fit = _guarded(fit, theta, yy, times, cov_y)
+        fit = _guarded(fit, theta, yy, times, cov_y,
+                       0 if noise is None else min(noise.trend_degree, AUTO_MAX_DEGREE))
         if "drift_degree_guard" in fit.details:
             choice["why"] += "; " + fit.details["drift_degree_guard"]
     fit = _with_details(fit, model_choice=choice)
@@ -525,12 +532,14 @@ def _with_details(fit: ModelFit, **more: Any) -> ModelFit:
 
 
 def _auto_degree(model: str, degrees: range, theta: np.ndarray, y: np.ndarray,
-                 times: WindowTimes, cov_y: np.ndarray | None, criterion: str) -> ModelFit:
-    """The degree of the drift polynomial with the lowest criterion."""
+                 times: WindowTimes, cov_y: np.ndarray | None, criterion: str,
+                 floor: int = 0) -> ModelFit:
+    """The degree of the drift polynomial with the lowest criterion (guarded above
+    ``floor``, the degree the gyro description's trends need)."""
     cands = [Candidate(model, Terms(drift_degree=d)) for d in degrees]
     chosen = choose(cands, theta, y, times, cov_y, criterion, model)
     choice = chosen.details["model_choice"]
-    fit = _guarded(chosen, theta, y, times, cov_y)
+    fit = _guarded(chosen, theta, y, times, cov_y, floor)
     why = choice["why"]
     if "drift_degree_guard" in fit.details:
         why += "; " + fit.details["drift_degree_guard"]
@@ -544,12 +553,14 @@ def _auto_degree(model: str, degrees: range, theta: np.ndarray, y: np.ndarray,
 
 
 def _guarded(fit: ModelFit, theta: np.ndarray, y: np.ndarray, times: WindowTimes,
-             cov_y: np.ndarray | None) -> ModelFit:
-    """A drift the criterion found (degree d >= 1, chosen, not given) is fitted with degree
-    d + 1 (at most AUTO_MAX_DEGREE): the next term is the one the visiting order may
-    confound with the curve, which the residuals cannot show (module docstring)."""
+             cov_y: np.ndarray | None, floor: int = 0) -> ModelFit:
+    """A drift the criterion found beyond ``floor`` (degree d > floor, chosen, not given)
+    is fitted with degree d + 1 (at most AUTO_MAX_DEGREE): the next term is the one the
+    visiting order may confound with the curve, which the residuals cannot show (module
+    docstring). ``floor`` is the degree the gyro description's own trends need (0 without
+    one): a degree the description explains is not a finding."""
     d = _degree(fit)
-    if not 1 <= d < AUTO_MAX_DEGREE:
+    if not floor < d < AUTO_MAX_DEGREE:
         return fit
     terms = Terms(drift_degree=d + 1, harmonics=_harmonics(fit))
     try:
