@@ -215,8 +215,8 @@ class ModelOptions:
     instrument time), ``harmonic`` (plus cos/sin of 2..K theta), ``gls`` (generalised
     least squares with the window means' covariance from a gyro description, plus a drift
     polynomial of degree >= 0) or ``auto`` (the candidate with the lowest ``criterion``).
-    drift_degree: the polynomial's degree (None: chosen by the criterion, 1..3 for drift,
-    0..3 for gls). harmonics: K, >= 2. gyro_model: the gyro description for gls and auto
+    drift_degree: the polynomial's degree (None: chosen by the criterion, at most 2;
+    docs/estimators.md). harmonics: K, >= 2. gyro_model: the gyro description for gls and auto
     (a scenario's name or TOML file, the JSON of ``nsfpga allan`` or a mapping of its keys,
     a Scenario or a GyroNoise; None: the simulated instrument's scenario where known).
     criterion: ``bic`` or ``aic``.

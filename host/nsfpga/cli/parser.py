@@ -169,14 +169,15 @@ _MODEL_EPILOG = """\
 least-squares models (--model; docs/estimators.md):
   ls        y = R + a cos(theta) + b sin(theta), the heading as before (default)
   drift     plus a polynomial in instrument time, degree --drift-degree (default: the
-            --criterion's choice among 1..3, plus one, at most 3: the next term may hide in
+            --criterion's choice among 1..2, plus one, at most 2: the next term may hide in
             the curve); each record's window time is the plan's (index + settle + window per
             position, from the records' metadata or the scenario)
   harmonic  plus cos/sin of k theta, k = 2..--harmonics (turntable and mounting errors)
   gls       generalised least squares: the window means' covariance from a gyro description
             (--gyro-model: white noise, bias instability, rate random walk at the windows'
-            exact times), plus a drift polynomial (--drift-degree, default chosen among 0..3
-            as for drift); its sigma is the covariance's alone
+            exact times), plus a drift polynomial (--drift-degree, default chosen as for
+            drift from 0, 1 with a drift in the description, 2 with a warm-up, up to 2); its
+            sigma is the covariance's alone
   auto      the candidate with the lowest --criterion: without a gyro description ls, drift
             and harmonic, with one gls with a drift or harmonics (the description gives the
             noise, the criterion the terms); the report's model_choice says why

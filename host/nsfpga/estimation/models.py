@@ -37,9 +37,9 @@ at the first window):
           k = p - 1,
 
 AIC = 2 k - 2 ln L, BIC = k ln(n - 1) - 2 ln L. ``auto`` fits every candidate and keeps
-the one with the lowest criterion: without a gyro description ls, drift of degree 1..3 and
+the one with the lowest criterion: without a gyro description ls, drift of degree 1..2 and
 harmonic with K = 2..K (white noise of unknown size); with one, gls with a drift of degree
-0..3 and gls with the harmonics 2..K (the description's noise). ``drift`` and ``gls``
+0..2 and gls with the harmonics 2..K (the description's noise). ``drift`` and ``gls``
 without a degree choose theirs the same way. A gyro description that has a drift (or a
 warm-up) sets the lowest degree gls tries to 1 (or 2): the description says the trend is
 there, and its curvature is the part the residuals cannot show.
@@ -57,7 +57,10 @@ Two limits of a choice by the residuals, measured in tests/host/test_models.py:
   criterion keeps the degrees the residuals need, not those the heading needs; when the
   gyro's warm-up is known, give the degree (``drift_degree``). Each degree costs accuracy
   in a sequential visit (90 positions, white noise: 17" for ls, about 25", 30-70", 70-200"
-  for degrees 1, 2, 3), much less in an order that visits the angles out of turn.
+  for degrees 1, 2, 3), much less in an order that visits the angles out of turn. So a
+  criterion's drift (degree d >= 1 beyond what the description explains) is fitted with
+  degree d + 1, and an automatic degree is at most 2 (AUTO_MAX_DEGREE); a higher one is
+  for --drift-degree.
 """
 
 from __future__ import annotations
