@@ -145,6 +145,8 @@ def test_description_from_scenario() -> None:
     assert noise.rrw_v_per_rt_s == pytest.approx(s * dtg.gyro.rrw_deg_h_rt_h / 60.0)
     assert noise.flicker_tmin_s == pytest.approx(0.1 * dtg.turntable.window_s)
     assert "dtg-warmup" in noise.source
+    assert noise.trend_degree == 2  # a warm-up: the fit's drift needs its curvature
+    assert gc.load_gyro_noise("nav-fog").trend_degree == 0
 
 
 def test_description_from_allan_json(tmp_path: Path) -> None:
@@ -158,6 +160,8 @@ def test_description_from_allan_json(tmp_path: Path) -> None:
     assert noise.arw_v_rt_s == pytest.approx(0.3 * 0.002 * 60.0)
     assert noise.bias_instability_v == pytest.approx(0.3 * 0.003)
     assert noise.rrw_v_per_rt_s == 0.0
+    assert noise.trend_degree == 0  # drift null: not shown
+    assert gc.from_description({**doc, "drift_deg_h_per_h": 0.01}).trend_degree == 1
     volts = {"rate_unit": "V", "arw_v_rt_s": 1e-3, "bias_instability_v": None,
              "rrw_v_per_rt_s": 2e-6, "arw_deg_rt_h": None}
     n2 = gc.from_description(volts)

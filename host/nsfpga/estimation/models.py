@@ -496,6 +496,8 @@ def fit_model(theta_rad: Any, y: Any, model: str = DEFAULT_MODEL, *,
                        0 if noise is None else min(noise.trend_degree, AUTO_MAX_DEGREE))
         if "drift_degree_guard" in fit.details:
             choice["why"] += "; " + fit.details["drift_degree_guard"]
+            choice["chosen_label"] = _label(Candidate(fit.model, Terms(
+                drift_degree=_degree(fit), harmonics=_harmonics(fit))))
     fit = _with_details(fit, model_choice=choice)
     more: dict[str, Any] = {"time_axis": times.source}
     if fit.model in ("drift", "gls"):
