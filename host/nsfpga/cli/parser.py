@@ -175,12 +175,13 @@ least-squares models (--model; docs/estimators.md):
   harmonic  plus cos/sin of k theta, k = 2..--harmonics (turntable and mounting errors)
   gls       generalised least squares: the window means' covariance from a gyro description
             (--gyro-model: white noise, bias instability, rate random walk at the windows'
-            exact times), plus a drift polynomial (--drift-degree, default chosen as for
-            drift from 0, 1 with a drift in the description, 2 with a warm-up, up to 2); its
-            sigma is the covariance's alone
+            exact times), plus a drift polynomial (--drift-degree; default from the
+            description: 0, 1 with a drift, 2 with a warm-up); its sigma is the covariance's
+            alone
   auto      the candidate with the lowest --criterion: without a gyro description ls, drift
-            and harmonic, with one gls with a drift or harmonics (the description gives the
-            noise, the criterion the terms); the report's model_choice says why
+            and harmonic; with one gls with a drift (from the description's degree up to 2)
+            or harmonics: the description gives the noise, the criterion the terms; the
+            report's model_choice says why
 Each reports model, model_terms, heading_deg, sigma_arcsec and residual_std_v; ls, drift and
 harmonic take sigma from the residuals, s^2 (X^T X)^-1.
 """

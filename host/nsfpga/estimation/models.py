@@ -40,9 +40,9 @@ AIC = 2 k - 2 ln L, BIC = k ln(n - 1) - 2 ln L. ``auto`` fits every candidate an
 the one with the lowest criterion: without a gyro description ls, drift of degree 1..2 and
 harmonic with K = 2..K (white noise of unknown size); with one, gls with a drift of degree
 0..2 and gls with the harmonics 2..K (the description's noise). ``drift`` and ``gls``
-without a degree choose theirs the same way. A gyro description that has a drift (or a
-warm-up) sets the lowest degree gls tries to 1 (or 2): the description says the trend is
-there, and its curvature is the part the residuals cannot show.
+without a degree: ``drift`` by the criterion (1..2), ``gls`` from the description (0; 1 with
+a drift; 2 with a warm-up, whose curvature is the part the residuals cannot show), which
+inside ``auto`` is the lowest degree tried.
 
 Two limits of a choice by the residuals, measured in tests/host/test_models.py:
 
@@ -463,13 +463,17 @@ def fit_model(theta_rad: Any, y: Any, model: str = DEFAULT_MODEL, *,
         return _with_details(fit, drift_degree=_degree(fit), **extra)
     if model == "gls":
         assert cov_y is not None
+        assert noise is not None
         if drift_degree is not None:
             fit = fit_gls(theta, yy, Terms(drift_degree=drift_degree), times, cov_y)
-        else:
-            floor = min(noise.trend_degree, AUTO_MAX_DEGREE) if noise is not None else 0
-            fit = _auto_degree("gls", range(floor, AUTO_MAX_DEGREE + 1), theta, yy, times,
-                               cov_y, criterion, floor)
-        return _with_details(fit, drift_degree=_degree(fit), **extra)
+            return _with_details(fit, drift_degree=drift_degree, **extra)
+        degree = noise.trend_degree
+        fit = fit_gls(theta, yy, Terms(drift_degree=degree), times, cov_y)
+        why = {0: "the gyro description has no drift or warm-up: degree 0",
+               1: "the gyro description has a drift: degree 1"}.get(
+            degree, f"the gyro description has a warm-up: degree {degree}")
+        return _with_details(fit, drift_degree=degree, **extra,
+                             drift_degree_choice={"why": why, "from": "gyro description"})
     # auto
     degrees = range(1, AUTO_MAX_DEGREE + 1) if drift_degree is None \
         else range(max(1, drift_degree), max(1, drift_degree) + 1)
