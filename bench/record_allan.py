@@ -35,17 +35,26 @@ from nsfpga.options import RecordPlan  # noqa: E402
 from nsfpga.sim.scenario import load_scenario  # noqa: E402
 
 # scenario: (window_s, duration_s)
-# (each under 7000 windows: two minutes of simulation at ~70 windows/s)
+# (each at most 14000 windows: two minutes of simulation at 100-130 windows/s)
 PLANS: dict[str, tuple[float, float]] = {
     "paper": (0.5, 2000.0),
     "rough-turntable": (0.5, 2000.0),
     "tactical-fog": (2.0, 12000.0),  # floor from ~100 s, RRW above a few hours
     "dtg-warmup": (0.05, 350.0),  # flicker above white from 0.15 s: short windows
-    "nav-fog": (20.0, 140000.0),  # white meets the floor near an hour: 39 h of record
+    "nav-fog": (20.0, 280000.0),  # white meets the floor near an hour: 78 h of record
+    "rrw-demo": (5.0, 35000.0),  # written below: random walk above white from ~200 s
+}
+# No shipped scenario shows its rate random walk in a record this short (the flicker floor
+# or the drift hides it for tens of hours), so the bench adds one whose walk does: its
+# truth is then recovered like the others' ARW and BI.
+EXTRA = {
+    "rrw-demo": ('description = "white noise and a strong rate random walk (bench only)"\n'
+                 "[gyro]\narw_deg_rt_h = 0.01\nbias_instability_deg_h = 0.0\n"
+                 "rrw_deg_h_rt_h = 0.3\nseed = 105\n"),
 }
 TERMS = (("arw_deg_rt_h", "arw_deg_rt_h", 0.10),
          ("bias_instability_deg_h", "bias_instability_deg_h", 0.25),
-         ("rrw_deg_h_rt_h", "rrw_deg_h_rt_h", None))
+         ("rrw_deg_h_rt_h", "rrw_deg_h_rt_h", None))  # no limit in the issue: shown, not judged
 
 
 def one(name: str, seed: int, window_s: float, duration_s: float, save: Path
@@ -88,13 +97,17 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as tmp:
         for name in names:
             window_s, duration_s = PLANS[name][0], PLANS[name][1] * args.scale
-            g = load_scenario(name).gyro
+            spec = name
+            if name in EXTRA:
+                spec = str(Path(tmp) / f"{name}.toml")
+                Path(spec).write_text(EXTRA[name])
+            g = load_scenario(spec).gyro
             base = g.seed
             rows = []
             for i in range(args.seeds):
                 seed = base + 1000 * (i + 1)
                 print(f"  {name} seed {seed} ...", file=sys.stderr, flush=True)
-                rows.append(one(name, seed, window_s, duration_s, Path(tmp)))
+                rows.append(one(spec, seed, window_s, duration_s, Path(tmp)))
             summ = {}
             wall = f"{np.median([r['wall_s'] for r in rows]):.0f}"
             for key, truth_key, limit in TERMS:
