@@ -138,6 +138,14 @@ class Device:
     def write_reg(self, name: str, value: int) -> None:
         self.write(A[name], value)
 
+
+    def write_checked(self, values: list[tuple[str, int]] | tuple[tuple[str, int], ...]
+                      ) -> None:
+        """Write each (register, value) and read it back; DeviceError on a mismatch."""
+        for name, value in values:
+            self.write_reg(name, value)
+            if self.read_reg(name) != value:
+                raise DeviceError(f"register {name} did not take the value {value}")
     def read_words(self, addrs: list[int]) -> dict[int, int]:
         """The words at these addresses (read in as few READs as cover them), by address."""
         words: dict[int, int] = {}

@@ -88,14 +88,11 @@ def check_core(info: DeviceInfo) -> None:
 def configure_record(dev: Device, info: DeviceInfo, timing: RecordTiming) -> None:
     """Write the recording's window, window count and ADC limit, each read back."""
     check_core(info)
-    for name, value in (
+    dev.write_checked((
         ("WINDOW_N", timing.window_samples),
         ("STATIC_WINDOWS", timing.windows),
         ("ADC_LIMIT", timing.adc_limit or 2 ** (info.sample_width - 1) - 1),
-    ):
-        dev.write_reg(name, value)
-        if dev.read_reg(name) != value:
-            raise DeviceError(f"register {name} did not take the value {value}")
+    ))
 
 
 def run_record(dev: Device, info: DeviceInfo, timing: RecordTiming, writer: RecordWriter,

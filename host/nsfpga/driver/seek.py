@@ -87,7 +87,7 @@ def step_registers(cpr: int, positions: int) -> tuple[int, int]:
 
 def configure(dev: Device, info: DeviceInfo, positions: int, timing: Timing) -> None:
     step_int, step_frac = step_registers(info.cpr, positions)
-    for name, value in (
+    dev.write_checked((
         ("NPOS", positions),
         ("STEP_INT", step_int),
         ("STEP_FRAC", step_frac),
@@ -98,10 +98,7 @@ def configure(dev: Device, info: DeviceInfo, positions: int, timing: Timing) -> 
         ("INDEX_TIMEOUT", timing.index_timeout_clks),
         ("ENC_FILTER", timing.enc_filter_clks),
         ("ADC_LIMIT", timing.adc_limit or 2 ** (info.sample_width - 1) - 1),
-    ):
-        dev.write_reg(name, value)
-        if dev.read_reg(name) != value:
-            raise DeviceError(f"register {name} did not take the value {value}")
+    ))
 
 
 def run_seek(dev: Device, info: DeviceInfo, positions: int, timing: Timing,

@@ -462,17 +462,23 @@ def _whole(fields: list[str], index: int, column: str, where: str) -> int:
     return int(value)
 
 
-def _meta_number(records: Records, key: str, default: float) -> float:
-    raw = records.meta.get(key)
+def meta_positive(meta: dict[str, str], key: str, where: object) -> float | None:
+    """A finite positive metadata number, None when absent; InputError when malformed."""
+    raw = meta.get(key)
     if raw is None:
-        return default
+        return None
     try:
         value = float(raw)
     except ValueError:
         value = math.nan
     if not math.isfinite(value) or value <= 0:
-        raise InputError(f"{records.path}: metadata {key}={raw!r} is not a positive number")
+        raise InputError(f"{where}: metadata {key}={raw!r} is not a positive number")
     return value
+
+
+def _meta_number(records: Records, key: str, default: float) -> float:
+    value = meta_positive(records.meta, key, records.path)
+    return default if value is None else value
 
 
 def read_windows(records: Records) -> Windows:
@@ -525,16 +531,7 @@ class StaticRecording:
 
     def meta_float(self, key: str) -> float | None:
         """A finite positive metadata number, None when absent; InputError when malformed."""
-        raw = self.meta.get(key)
-        if raw is None:
-            return None
-        try:
-            value = float(raw)
-        except ValueError:
-            value = math.nan
-        if not math.isfinite(value) or value <= 0:
-            raise InputError(f"{self.path}: metadata {key}={raw!r} is not a positive number")
-        return value
+        return meta_positive(self.meta, key, self.path)
 
     def gaps(self) -> list[int]:
         """Rows k whose window does not start where window k - 1 ended (a lost or repeated
